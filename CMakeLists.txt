@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(rfekit VERSION 0.1.0 DESCRIPTION "Crane motion planning by dynamic optimisation on RFE boom models" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RFEKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(RFEKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(RFEKIT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+# Dependencies: Debian 12 packages only (see docs/building.md and tools/quickstart.sh).
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(SuiteSparse REQUIRED)            # cmake/FindSuiteSparse.cmake (CHOLMOD, UMFPACK)
+find_package(Spectra REQUIRED CONFIG)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(tomlplusplus 3 REQUIRED CONFIG)
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+# NLopt: libnlopt-cxx-dev (nlopt.hpp) and libnlopt-dev each install a config; use whichever is
+# found through the NLOPT_LIBRARIES it sets (NLopt::nlopt_cxx or NLopt::nlopt; nlopt.hpp is inline).
+find_package(NLopt 2.7 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Common compile settings for every rfekit target.
+add_library(rfekit_options INTERFACE)
+target_compile_options(rfekit_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(RFEKIT_WARNINGS_AS_ERRORS)
+  target_compile_options(rfekit_options INTERFACE -Werror)
+endif()
+target_compile_definitions(rfekit_options INTERFACE $<$<CONFIG:Debug>:_GLIBCXX_ASSERTIONS>)
+target_include_directories(rfekit_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rfekit/version.h @ONLY)
+
+add_subdirectory(rfe)
+add_subdirectory(modal)
+add_subdirectory(crane)
+add_subdirectory(optim)
+add_subdirectory(tools)
+
+if(RFEKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RFEKIT_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,74 @@
+#pragma once
+// The rigid finite element (RFE) model of a planar beam (MODELS.md 2.1-2.5): primary division
+// into segments with one spring-damping element (sde) at the middle of each, secondary division
+// into rigid finite elements (rfe) between the sdes (half-length at the ends). Built once from a
+// BeamSpec and never mutated (Pinocchio's Model/Data split: scratch lives in workspaces).
+//
+// Coordinates of the clamped beam (floating frame at the foot, x along the undeformed axis):
+// the relative sde rotations phi_1..phi_n (joint coordinates). rfe 0 is the piece between the
+// foot and sde 1; it belongs to the large-motion body.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "rfe/beam.h"
+
+namespace rfekit::rfe {
+
+// One rigid finite element (secondary division), in the beam's undeformed frame.
+struct RigidElement {
+  double x_begin = 0.0;   // m, axial position of its proximal joint (0 for rfe 0, else x_k of sde k)
+  double length = 0.0;    // m, lambda_i: from its proximal joint to its distal joint (or the tip)
+  double mass = 0.0;      // kg, beam mass of its length plus the point masses on it
+  double centroid = 0.0;  // m, a_i: centre of mass measured from its proximal joint along its axis
+  double inertia = 0.0;   // kg m^2, moment of inertia about its centre of mass (luffing plane)
+};
+
+// One spring-damping element (primary division), at the middle of its segment.
+struct SpringDampingElement {
+  double x = 0.0;                 // m, axial position (segment middle)
+  double segment_length = 0.0;    // m, Delta of its segment
+  double stiffness = 0.0;         // N m/rad, c_k = EI / Delta (luffing-plane bending)
+  double damping = 0.0;           // N m s/rad, d_k = beta c_k
+  double axial_stiffness = 0.0;   // N/m, EA / Delta (0 when the section has no EA)
+  double axial_damping = 0.0;     // N s/m, beta EA / Delta
+  int section = 0;                // index of the BeamSection it belongs to
+};
+
+class RfeModel {
+ public:
+  // Discretises `spec` (MODELS.md 2.1-2.3). Throws std::invalid_argument naming the field when
+  // the spec is not physical (no section, non-positive length or EI, negative mass, ...).
+  static RfeModel Build(const BeamSpec& spec);
+
+  int ElementCount() const { return static_cast<int>(sdes_.size()); }  // n sdes; n + 1 rfes
+  const std::vector<RigidElement>& Rfes() const { return rfes_; }
+  const std::vector<SpringDampingElement>& Sdes() const { return sdes_; }
+  const BeamSpec& Spec() const { return spec_; }
+  double Length() const { return length_; }
+  double TotalMass() const;      // kg
+  double FirstMoment() const;    // kg m, S_1 about the foot (undeformed)
+  double FootInertia() const;    // kg m^2, J_O about the foot (undeformed), rfe inertias included
+  double DampingBeta() const { return beta_; }  // s, d_k = beta c_k
+  bool HasAxial() const;         // every section has EA
+
+  // Linearised about the undeformed shape, clamped at the foot; coordinates phi_1..phi_n
+  // (bending only). M is the exact kinetic energy of the rigid rfes (rotary inertia included).
+  Eigen::MatrixXd MassMatrix() const;
+  Eigen::MatrixXd StiffnessMatrix() const;   // diag(c_k)
+  Eigen::MatrixXd DampingMatrix() const;     // diag(d_k)
+  Eigen::SparseMatrix<double> SparseMassMatrix() const;
+  Eigen::SparseMatrix<double> SparseStiffnessMatrix() const;
+  Eigen::SparseMatrix<double> SparseDampingMatrix() const;
+
+ private:
+  BeamSpec spec_;
+  std::vector<RigidElement> rfes_;
+  std::vector<SpringDampingElement> sdes_;
+  double length_ = 0.0;
+  double beta_ = 0.0;
+};
+
+}  // namespace rfekit::rfe

@@ -1,0 +1,1 @@
+namespace rfekit { int dummy_rfe = 0; }

@@ -1,0 +1,42 @@
+# GoogleTest suites: tests/<module>/*_test.cpp -> one executable per module (rfekit_<module>_tests),
+# registered with CTest test by test and labelled with the module's name. Files named
+# *_slow_test.cpp go into a second executable labelled "slow" (left out of the sanitizer run).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(rfekit_test_support INTERFACE)
+target_include_directories(rfekit_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(rfekit_test_support INTERFACE
+  RFEKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RFEKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  RFEKIT_BINARY="$<TARGET_FILE:rfekit>")
+target_link_libraries(rfekit_test_support INTERFACE GTest::gtest GTest::gtest_main GTest::gmock)
+
+function(rfekit_add_test_suite module)
+  file(GLOB all_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  file(GLOB slow_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_slow_test.cpp)
+  set(fast_sources ${all_sources})
+  if(slow_sources)
+    list(REMOVE_ITEM fast_sources ${slow_sources})
+  endif()
+  foreach(kind fast slow)
+    if(NOT ${kind}_sources)
+      continue()
+    endif()
+    set(target rfekit_${module}_tests)
+    set(labels ${module})
+    if(kind STREQUAL "slow")
+      set(target rfekit_${module}_slow_tests)
+      list(APPEND labels slow)
+    endif()
+    add_executable(${target} ${${kind}_sources})
+    target_link_libraries(${target} PRIVATE ${ARGN} rfekit_test_support rfekit_options)
+    add_dependencies(${target} rfekit)
+    gtest_discover_tests(${target} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+rfekit_add_test_suite(rfe rfekit::rfe)
+rfekit_add_test_suite(modal rfekit::modal)
+rfekit_add_test_suite(crane rfekit::crane)
+rfekit_add_test_suite(optim rfekit::optim)
+rfekit_add_test_suite(tools rfekit::tools)
