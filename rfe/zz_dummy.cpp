@@ -1,1 +1,0 @@
-namespace rfekit { int dummy_rfe = 0; }
