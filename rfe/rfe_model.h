@@ -34,6 +34,11 @@ struct SpringDampingElement {
   double damping = 0.0;           // N m s/rad, d_k = beta c_k
   double axial_stiffness = 0.0;   // N/m, EA / Delta (0 when the section has no EA)
   double axial_damping = 0.0;     // N s/m, beta EA / Delta
+  // Spatial models (MODELS.md 2.4, ZYX angles per sde): stored now, unused by the planar model.
+  double lateral_stiffness = 0.0;    // N m/rad, EI_lateral / Delta (0 when the section has none)
+  double lateral_damping = 0.0;      // N m s/rad, beta EI_lateral / Delta
+  double torsional_stiffness = 0.0;  // N m/rad, GJ / Delta (0 when the section has no GJ)
+  double torsional_damping = 0.0;    // N m s/rad, beta GJ / Delta
   int section = 0;                // index of the BeamSection it belongs to
 };
 
@@ -59,16 +64,53 @@ class RfeModel {
   Eigen::MatrixXd MassMatrix() const;
   Eigen::MatrixXd StiffnessMatrix() const;   // diag(c_k)
   Eigen::MatrixXd DampingMatrix() const;     // diag(d_k)
+  // M is dense in joint coordinates: SparseMassMatrix holds n^2 entries. For large n use
+  // ApplyMass (O(n), the nested suffix-sum structure of M) instead.
   Eigen::SparseMatrix<double> SparseMassMatrix() const;
   Eigen::SparseMatrix<double> SparseStiffnessMatrix() const;
   Eigen::SparseMatrix<double> SparseDampingMatrix() const;
+
+  // y = M x in O(n) without forming M (MODELS.md 3.1: M_jk = sum_{i >= max(j,k)} [...]), by a
+  // forward pass for the rfe displacements and a backward pass for the moments about the sdes.
+  // x and y (both n) must not alias. Allocates nothing.
+  void ApplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
+
+  // Floating-frame coupling vectors over the sdes (n each, MODELS.md 3.1, sums over the rfes):
+  // M0_j = sum_{i>=j} [m_i x_Ci (x_Ci - x_j) + I_Ci] (frame rotation - deformation, kg m^2),
+  // D1_j = sum_{i>=j} m_i (x_Ci - x_j) (gravity, kg m), and the transverse displacement of the
+  // axis point at x per unit sde rotation, t_j(x) = max(0, x - x_j) (m/rad; the tip: x = L).
+  Eigen::VectorXd RotationCoupling() const;
+  Eigen::VectorXd GravityCoupling() const;
+  Eigen::VectorXd TransverseInfluence(double x) const;
+
+  // Index of the rfe carrying the axis point x in [0, L] (a point at an sde belongs to the distal
+  // rfe, x = L to rfe n). Throws std::invalid_argument outside [0, L].
+  int RfeIndexAt(double x) const;
+
+  // omega_1 of the undamped clamped model (rad/s), by power iteration on K^-1/2 M K^-1/2 with
+  // ApplyMass: O(n) per iteration, converging as (omega_1/omega_2)^2.
+  double FirstClampedFrequency() const;
+
+  // Axial (extension) model of the lumped chain, coordinates = sde extensions s_1..s_n (m):
+  // M_jk = sum_{i >= max(j,k)} m_i, K = diag(EA / Delta). Throws std::logic_error without EA.
+  Eigen::MatrixXd AxialMassMatrix() const;
+  Eigen::MatrixXd AxialStiffnessMatrix() const;
+
+  // Segments per section after the primary division (MODELS.md 2.1).
+  const std::vector<int>& SectionElements() const { return section_elements_; }
 
  private:
   BeamSpec spec_;
   std::vector<RigidElement> rfes_;
   std::vector<SpringDampingElement> sdes_;
+  std::vector<int> section_elements_;
   double length_ = 0.0;
   double beta_ = 0.0;
 };
+
+// Primary division of `spec` (validated by the caller): segments per section. A section with its
+// own `elements` keeps it; the others share what is left of spec.elements in proportion to their
+// length, at least one each, rounded to the total by largest remainders (ties to the foot side).
+std::vector<int> DistributeElements(const BeamSpec& spec);
 
 }  // namespace rfekit::rfe
