@@ -25,6 +25,7 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 # NLopt: libnlopt-cxx-dev (nlopt.hpp) and libnlopt-dev each install a config; use whichever is
 # found through the NLOPT_LIBRARIES it sets (NLopt::nlopt_cxx or NLopt::nlopt; nlopt.hpp is inline).
 find_package(NLopt 2.7 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 # Common compile settings for every rfekit target.

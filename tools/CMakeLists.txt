@@ -17,7 +17,7 @@ add_custom_command(
 add_library(rfekit_tools ${RFEKIT_TOOLS_SOURCES} ${RFEKIT_EMBEDDED_CPP})
 add_library(rfekit::tools ALIAS rfekit_tools)
 target_link_libraries(rfekit_tools PUBLIC rfekit::crane rfekit::optim tomlplusplus::tomlplusplus
-                      Boost::program_options PRIVATE rfekit_options)
+                      Boost::program_options nlohmann_json::nlohmann_json PRIVATE rfekit_options)
 target_include_directories(rfekit_tools PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 
 add_executable(rfekit main.cpp)

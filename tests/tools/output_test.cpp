@@ -1,0 +1,132 @@
+// Outputs are written atomically and never half-written (DESIGN.md 7, issue 7).
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tools/output.h"
+#include "tools/report.h"
+
+namespace rfekit::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("rfekit_output_test_" + name + "_" +
+                                                   std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string ReadAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int CountEntries(const fs::path& dir) {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(Output, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
+  const fs::path dir = FreshDir("replace");
+  WriteFileAtomically(dir / "a.txt", "first");
+  WriteFileAtomically(dir / "a.txt", "second");
+  EXPECT_EQ(ReadAll(dir / "a.txt"), "second");
+  EXPECT_EQ(CountEntries(dir), 1);
+  fs::remove_all(dir);
+}
+
+TEST(Output, AtomicWriteCreatesMissingFolders) {
+  const fs::path dir = FreshDir("mkdir");
+  WriteFileAtomically(dir / "x" / "y" / "b.json", "{}\n");
+  EXPECT_EQ(ReadAll(dir / "x" / "y" / "b.json"), "{}\n");
+  fs::remove_all(dir);
+}
+
+TEST(Output, FailedWriteNamesThePathAndKeepsTheOldFile) {
+  const fs::path dir = FreshDir("fail");
+  WriteFileAtomically(dir / "c.txt", "kept");
+  // The destination is a non-empty folder: rename fails, the temporary is removed.
+  fs::create_directories(dir / "d.txt" / "inner");
+  try {
+    WriteFileAtomically(dir / "d.txt", "never");
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("d.txt"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadAll(dir / "c.txt"), "kept");
+  EXPECT_EQ(CountEntries(dir), 2);  // c.txt and the d.txt folder, no temporary
+  fs::remove_all(dir);
+}
+
+TEST(Output, InterruptDuringWriteRemovesTheTemporaryAndKeepsEarlierResults) {
+  const fs::path dir = FreshDir("interrupt");
+  WriteFileAtomically(dir / "summary.json", "earlier result\n");
+  // A child process installs the handlers, rewrites a large file in a loop and is killed with
+  // SIGTERM part-way through a write.
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    InstallInterruptHandlers();
+    const std::string big(64 << 20, 'x');
+    for (;;) WriteFileAtomically(dir / "summary.json", big);
+  }
+  ::usleep(300000);
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  // Either the earlier result or a complete new one, never a partial file, never a temporary.
+  const std::string content = ReadAll(dir / "summary.json");
+  EXPECT_TRUE(content == "earlier result\n" || content.size() == (64u << 20)) << content.size();
+  EXPECT_EQ(CountEntries(dir), 1);
+  fs::remove_all(dir);
+}
+
+TEST(Output, FormatDoubleRoundTrips) {
+  for (double v : {0.1, 1.0 / 3.0, 1e-300, -2.5e17, 123456.789}) {
+    EXPECT_EQ(std::stod(FormatDouble(v)), v);
+  }
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+}
+
+TEST(Report, Base64MatchesRfc4648Vectors) {
+  // RFC 4648 section 10 test vectors.
+  EXPECT_EQ(Base64Encode(""), "");
+  EXPECT_EQ(Base64Encode("f"), "Zg==");
+  EXPECT_EQ(Base64Encode("fo"), "Zm8=");
+  EXPECT_EQ(Base64Encode("foo"), "Zm9v");
+  EXPECT_EQ(Base64Encode("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64Encode("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64Encode("foobar"), "Zm9vYmFy");
+}
+
+TEST(Report, EscapesTextAndEmbedsFigures) {
+  const fs::path dir = FreshDir("report");
+  WriteFileAtomically(dir / "f.png", "PNGDATA");
+  Report report;
+  report.title = "a <b> & c";
+  ReportSection section;
+  section.title = "s";
+  section.figures.push_back({"fig", dir / "f.png"});
+  section.figures.push_back({"missing", dir / "nope.png"});
+  report.sections.push_back(section);
+  const std::string html = RenderReportHtml(report);
+  EXPECT_NE(html.find("a &lt;b&gt; &amp; c"), std::string::npos);
+  EXPECT_NE(html.find("data:image/png;base64," + Base64Encode("PNGDATA")), std::string::npos);
+  EXPECT_NE(html.find("nope.png is missing"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace rfekit::tools

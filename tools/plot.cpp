@@ -1,0 +1,93 @@
+#include "tools/plot.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "tools/output.h"
+
+namespace rfekit::tools {
+namespace {
+
+std::string Quote(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+bool GnuplotAvailable() {
+  return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+}
+
+std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png) {
+  std::ostringstream s;
+  s << "set terminal pngcairo size " << spec.width << "," << spec.height
+    << " enhanced font 'Sans,11'\n";
+  s << "set output " << Quote(png.string()) << "\n";
+  s << "set title " << Quote(spec.title) << "\n";
+  s << "set xlabel " << Quote(spec.x_label) << "\nset ylabel " << Quote(spec.y_label) << "\n";
+  s << "set grid\nset key outside right top\n";
+  if (spec.log_x) s << "set logscale x\n";
+  if (spec.log_y) s << "set logscale y\n";
+  for (size_t i = 0; i < spec.series.size(); ++i) {
+    const auto& series = spec.series[i];
+    s << "$d" << i << " << EOD\n";
+    for (size_t k = 0; k < series.x.size() && k < series.y.size(); ++k) {
+      s << FormatDouble(series.x[k]) << " " << FormatDouble(series.y[k]) << "\n";
+    }
+    s << "EOD\n";
+  }
+  s << "plot ";
+  for (size_t i = 0; i < spec.series.size(); ++i) {
+    if (i) s << ", \\\n     ";
+    s << "$d" << i << " using 1:2 with " << spec.series[i].style << " title "
+      << Quote(spec.series[i].title);
+  }
+  s << "\nunset output\n";
+  return s.str();
+}
+
+bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::string* error) {
+  if (spec.series.empty()) {
+    if (error) *error = "nothing to plot";
+    return false;
+  }
+  if (!GnuplotAvailable()) {
+    if (error) *error = "gnuplot not found (install Debian's gnuplot-nox)";
+    return false;
+  }
+  EnsureDirectory(png.parent_path());
+  // gnuplot writes a temporary name in the destination folder; renamed when complete.
+  const std::filesystem::path tmp = TemporaryPathFor(png);
+  const std::string script = GnuplotScript(spec, tmp);
+  FILE* pipe = ::popen("gnuplot >/dev/null 2>&1", "w");
+  if (pipe == nullptr) {
+    if (error) *error = "cannot start gnuplot";
+    return false;
+  }
+  std::fwrite(script.data(), 1, script.size(), pipe);
+  const int status = ::pclose(pipe);
+  std::error_code ec;
+  if (status != 0 || !std::filesystem::exists(tmp, ec)) {
+    std::filesystem::remove(tmp, ec);
+    if (error) *error = "gnuplot failed drawing '" + png.string() + "'";
+    return false;
+  }
+  std::filesystem::rename(tmp, png, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    if (error) *error = "cannot rename plot to '" + png.string() + "': " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace rfekit::tools
