@@ -1,1 +1,0 @@
-namespace rfekit { int dummy_optim = 0; }

@@ -1,0 +1,201 @@
+// The equations of motion of every form against the Lagrange equations of the 2nd kind built
+// from explicit kinetic and potential energies written here (MODELS.md 2.4, 3.2, 4.2):
+//   d/dt (dT/dq') - dT/dq + dV/dq = Q_nc
+// with T(q, q') = 1/2 q'^T A(q) q' (A from T by polarisation, exact for a quadratic form),
+// dA/dt, dT/dq and dV/dq by central differences, at random states with the rope taut and the load
+// pressed into the deck, dissipation off. Q_nc = the drum torque M on alpha. The hoist-rope
+// stiffness k_r = EA / l_u is a parameter at the current l_u (as in the model: its force is
+// S = k_r dl, the drum reaction S r_b).
+#include <cmath>
+#include <functional>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "crane/onshore_crane.h"
+#include "crane_test_util.h"
+
+namespace rfekit::crane {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+// Central differences with h ~ 1e-6 on energies ~1e6 J: truncation ~h^2 and round-off
+// ~1e-16 * 1e6 / 1e-6 = 1e-4 J/unit against terms of 1e4..1e6: 1e-6 relative is a safe bound.
+constexpr double kRelativeTolerance = 1e-6;
+constexpr double kFdStep = 1e-6;
+
+struct Energy {
+  std::function<double(const VectorXd& q, const VectorXd& v)> T;
+  std::function<double(const VectorXd& q)> V;
+};
+
+// Common potentials: load gravity, luffing rope, hoist rope (k frozen), deck contact at time t.
+double CommonPotential(const OnshoreCrane& crane, double t, double k_frozen, const VectorXd& q,
+                       const Vector2d& r_T) {
+  const OnshoreCraneParams& p = crane.Params();
+  const InitialEquilibrium& eq = crane.Equilibrium();
+  const Vector2d r_N(q[2], q[3]);
+  double V = p.load.mass * p.gravity * q[3];
+  const double sL = std::max(0.0, (p.luffing.anchor - r_T).norm() - eq.luffing_unstretched);
+  V += 0.5 * p.luffing.stiffness * sL * sL;
+  const double dl = (p.winch.drum - r_T).norm() + (r_N - r_T).norm() -
+                    (eq.hoist_unstretched - p.winch.radius * q[1]);
+  V += 0.5 * k_frozen * std::max(0.0, dl) * std::max(0.0, dl);
+  const double y_d = p.deck.mean_level +
+                     p.deck.heave_amplitude * std::sin(p.deck.heave_frequency * t + p.deck.heave_phase);
+  const double delta = std::max(0.0, y_d - q[3]);
+  V += 0.5 * p.deck.contact_stiffness * delta * delta;
+  return V;
+}
+
+double CommonKinetic(const OnshoreCraneParams& p, const VectorXd& v) {
+  return 0.5 * p.winch.inertia * v[1] * v[1] + 0.5 * p.load.mass * (v[2] * v[2] + v[3] * v[3]);
+}
+
+Energy ReducedEnergy(const OnshoreCrane& crane, double t, double k_frozen) {
+  const modal::ModalBasis& b = crane.Basis();
+  const int m = b.modes;
+  const double g = crane.Params().gravity;
+  Energy e;
+  e.T = [&crane, &b, m](const VectorXd& q, const VectorXd& v) {
+    const VectorXd p = q.segment(4, m), pd = v.segment(4, m);
+    // MODELS 3.2: T_boom = 1/2 [(J_O + p.p) phi'^2 + 2 phi' h.p' + p'.p']
+    return 0.5 * ((b.J_O + p.squaredNorm()) * v[0] * v[0] + 2.0 * v[0] * b.h.dot(pd) +
+                  pd.squaredNorm()) +
+           CommonKinetic(crane.Params(), v);
+  };
+  e.V = [&crane, &b, m, g, t, k_frozen](const VectorXd& q) {
+    const VectorXd p = q.segment(4, m);
+    const double w = b.psi_tip.dot(p);
+    const double c = std::cos(q[0]), s = std::sin(q[0]);
+    const Vector2d r_T(c * b.length - s * w, s * b.length + c * w);
+    return g * (b.S_1 * s + c * b.d.dot(p)) +
+           0.5 * (b.omega.array().square() * p.array().square()).sum() +
+           CommonPotential(crane, t, k_frozen, q, r_T);
+  };
+  return e;
+}
+
+// The RFE chain written from scratch: theta_i = phi + sum_{k<=i} phi_k, joint points r_{i+1} =
+// r_i + lambda_i e(theta_i), centroid r_i + a_i e(theta_i).
+Energy FullEnergy(const OnshoreCrane& crane, double t, double k_frozen) {
+  const std::vector<rfe::RigidElement>& rfes = crane.BoomModel().Rfes();
+  const std::vector<rfe::SpringDampingElement>& sdes = crane.BoomModel().Sdes();
+  const int n = static_cast<int>(sdes.size());
+  const double g = crane.Params().gravity;
+  Energy e;
+  e.T = [&crane, &rfes, n](const VectorXd& q, const VectorXd& v) {
+    double T = CommonKinetic(crane.Params(), v);
+    double th = q[0], om = v[0];
+    Vector2d vr(0.0, 0.0);
+    for (int i = 0; i <= n; ++i) {
+      if (i > 0) {
+        th += q[3 + i];
+        om += v[3 + i];
+      }
+      const Vector2d ep(-std::sin(th), std::cos(th));
+      const Vector2d vc = vr + rfes[i].centroid * om * ep;
+      T += 0.5 * rfes[i].mass * vc.squaredNorm() + 0.5 * rfes[i].inertia * om * om;
+      vr += rfes[i].length * om * ep;
+    }
+    return T;
+  };
+  e.V = [&crane, &rfes, &sdes, n, g, t, k_frozen](const VectorXd& q) {
+    double V = 0.0;
+    double th = q[0];
+    Vector2d r(0.0, 0.0);
+    for (int i = 0; i <= n; ++i) {
+      if (i > 0) {
+        th += q[3 + i];
+        V += 0.5 * sdes[i - 1].stiffness * q[3 + i] * q[3 + i];
+      }
+      const Vector2d ex(std::cos(th), std::sin(th));
+      V += rfes[i].mass * g * (r + rfes[i].centroid * ex).y();
+      r += rfes[i].length * ex;
+    }
+    return V + CommonPotential(crane, t, k_frozen, q, r);
+  };
+  return e;
+}
+
+void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& options,
+                   double deformation_scale) {
+  const OnshoreCrane crane(params, options);
+  const int nq = crane.CoordinateCount();
+  const double torque = 0.7 * testing::StaticTorque(params);
+  const ConstantDrive drive(torque);
+  auto system = crane.MakeSystem(drive);
+  std::mt19937 rng(20240611);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    VectorXd x = crane.InitialState();
+    const double t = 0.37 + trial;
+    x[0] -= 0.02 * std::abs(u(rng));  // lowering the boom keeps the luffing rope taut
+    x[1] = 0.5 * u(rng);
+    for (int k = 4; k < nq; ++k) x[k] += deformation_scale * u(rng);
+    for (int k = 0; k < nq; ++k) x[nq + k] = (k < 4 ? 0.3 : 10.0 * deformation_scale) * u(rng);
+    // Rope taut (alpha wound in by 0.1 m more) and load pressed 5 mm into the deck.
+    CraneOutputs out;
+    ASSERT_TRUE(system->Outputs(t, x, &out));
+    x[1] += (0.1 - out.rope_elongation) / params.winch.radius;
+    x[3] = out.y_d - 0.005;
+    x[2] += 0.2 * u(rng);
+    ASSERT_TRUE(system->Outputs(t, x, &out));
+    ASSERT_GT(out.rope_force, 0.0);
+    ASSERT_GT(out.contact_force, 0.0);
+    ASSERT_GT(out.luffing_force, 0.0);
+
+    VectorXd xdot(2 * nq);
+    ASSERT_TRUE(system->Derivative(t, x, xdot));
+    const VectorXd q = x.head(nq), v = x.tail(nq), a = xdot.tail(nq);
+    const Energy e = options.form == BoomForm::kFull ? FullEnergy(crane, t, out.rope_stiffness)
+                                                     : ReducedEnergy(crane, t, out.rope_stiffness);
+    const auto mass = [&](const VectorXd& qq) {
+      Eigen::MatrixXd A(nq, nq);
+      for (int i = 0; i < nq; ++i) {
+        for (int j = 0; j < nq; ++j) {
+          const VectorXd ei = VectorXd::Unit(nq, i), ej = VectorXd::Unit(nq, j);
+          A(i, j) = e.T(qq, ei + ej) - e.T(qq, ei) - e.T(qq, ej);  // polarisation
+        }
+      }
+      return A;
+    };
+    const Eigen::MatrixXd A = mass(q);
+    const VectorXd Adot_v =
+        (mass(q + kFdStep * v) - mass(q - kFdStep * v)) * v / (2.0 * kFdStep);
+    for (int k = 0; k < nq; ++k) {
+      const VectorXd dq = kFdStep * VectorXd::Unit(nq, k);
+      const double dT = (e.T(q + dq, v) - e.T(q - dq, v)) / (2.0 * kFdStep);
+      const double dV = (e.V(q + dq) - e.V(q - dq)) / (2.0 * kFdStep);
+      const double Aa = A.row(k).dot(a);
+      const double Q_nc = k == 1 ? torque : 0.0;
+      const double residual = Aa + Adot_v[k] - dT + dV - Q_nc;
+      const double scale = std::abs(Aa) + std::abs(Adot_v[k]) + std::abs(dT) + std::abs(dV) +
+                           std::abs(Q_nc);
+      EXPECT_LE(std::abs(residual), kRelativeTolerance * scale + 1e-6)
+          << ToString(options.form) << " trial " << trial << " coordinate "
+          << crane.CoordinateNames()[k] << ": A q'' = " << Aa << ", dV/dq = " << dV;
+    }
+  }
+}
+
+TEST(OnshoreLagrange, RigidBoomEquationsFollowFromTheEnergies) {
+  CheckLagrange(testing::Undamped(OnshoreCraneParams()), {.form = BoomForm::kRigid}, 0.0);
+}
+
+TEST(OnshoreLagrange, ModalBoomEquationsFollowFromTheEnergies) {
+  CheckLagrange(testing::Undamped(OnshoreCraneParams()), {.form = BoomForm::kModal, .modes = 3},
+                0.3);
+}
+
+TEST(OnshoreLagrange, FullBoomEquationsFollowFromTheEnergies) {
+  // Large sde rotations (0.05 rad each): the full model is exact in rotations.
+  CheckLagrange(testing::Undamped(OnshoreCraneParams()),
+                {.form = BoomForm::kFull, .elements = 6}, 0.05);
+}
+
+}  // namespace
+}  // namespace rfekit::crane
