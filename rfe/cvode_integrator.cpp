@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -167,7 +168,8 @@ struct CvodeIntegrator::Impl {
   OdeSystem* system = nullptr;
   std::int64_t rhs_calls = 0;
   std::int64_t jacobian_calls = 0;
-  std::string last_error;  // CVODE's message from the error handler
+  std::int64_t rhs_failures = 0;  // recoverable failures reported to CVODE
+  std::string last_error;         // CVODE's message from the error handler
 
   Impl() {
     if (SUNContext_Create(nullptr, &context) != 0) {
@@ -199,8 +201,9 @@ struct CvodeIntegrator::Impl {
     ++self->rhs_calls;
     Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y_in), self->n);
     Eigen::Map<Eigen::VectorXd> xdot(N_VGetArrayPointer(ydot), self->n);
-    if (!self->system->Derivative(t, x, xdot)) return 1;  // recoverable: CVODE shrinks h
-    return xdot.allFinite() ? 0 : 1;
+    if (self->system->Derivative(t, x, xdot) && xdot.allFinite()) return 0;
+    ++self->rhs_failures;
+    return 1;  // recoverable: CVODE retries with a smaller step
   }
   static int Jac(realtype t, N_Vector y_in, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
                  N_Vector, N_Vector, N_Vector) {
@@ -230,6 +233,11 @@ CvodeIntegrator::CvodeIntegrator(CvodeIntegrator&&) noexcept = default;
 CvodeIntegrator& CvodeIntegrator::operator=(CvodeIntegrator&&) noexcept = default;
 
 namespace {
+
+// A step below this multiple of eps |t| makes no progress in double precision.
+constexpr double kCollapsedStep = 16.0 * std::numeric_limits<double>::epsilon();
+// A right-hand-side failure within this many steps of a collapse is taken as its cause.
+constexpr std::int64_t kRecentSteps = 10;
 
 void Check(int flag, const char* call) {
   if (flag != 0) {
@@ -287,6 +295,7 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
   m.system = &system;
   m.rhs_calls = 0;
   m.jacobian_calls = 0;
+  m.rhs_failures = 0;
   m.last_error.clear();
 
   if (m.cvode == nullptr || m.n != n) {  // (re)build everything for this state size
@@ -368,6 +377,7 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
   Check(CVodeSetStopTime(m.cvode, t_end), "CVodeSetStopTime");
 
   CvodeDense dense(m.cvode, m.scratch, n);
+  std::int64_t last_rhs_failure_step = -1000;
   for (;;) {
     if (summary.steps >= options_.max_steps) {
       std::ostringstream out;
@@ -377,7 +387,9 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
       return finish(IntegrationTermination::kMaxStepsExceeded, out.str());
     }
     realtype t_ret = summary.t_final;
+    const std::int64_t failures_before = m.rhs_failures;
     const int flag = CVode(m.cvode, t_end, m.y, &t_ret, CV_ONE_STEP);
+    if (m.rhs_failures > failures_before) last_rhs_failure_step = summary.steps + 1;
     if (flag < 0) {
       const IntegrationTermination termination = CvodeFlagTermination(flag);
       realtype t_cur = t_ret;
@@ -413,6 +425,22 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
     realtype h_last = 0.0;
     CVodeGetLastStep(m.cvode, &h_last);
     summary.last_step_size = h_last;
+    // CVODE keeps stepping when its steps collapse to round-off (hmin = 0), e.g. when the
+    // right-hand side fails for every state beyond some time: stop instead.
+    if (flag != CV_TSTOP_RETURN && t_ret < t_end &&
+        std::abs(h_last) <= kCollapsedStep * std::max(std::abs(t_ret), 1e-300)) {
+      const bool rhs = summary.steps - last_rhs_failure_step <= kRecentSteps;
+      std::ostringstream out;
+      out << "the step size collapsed to " << h_last << " s at t = " << t_ret << " s, step "
+          << summary.steps
+          << (rhs ? ": the right-hand side keeps failing beyond this time"
+                  : ": the solution diverges or is non-smooth here");
+      summary.failure_time = t_ret;
+      summary.failure_step = summary.steps;
+      return finish(
+          rhs ? IntegrationTermination::kRhsFailure : IntegrationTermination::kStepSizeTooSmall,
+          out.str());
+    }
     if (observer != nullptr) {
       dense.Update();
       if (!observer->OnStep(t_ret, x, summary.steps, &dense)) {
