@@ -1,0 +1,139 @@
+#include "optim/problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace rfekit::optim {
+namespace {
+
+bool CheckConstraint(const Constraint& c, const char* kind, std::size_t index, std::ostringstream* msg) {
+  if (!(std::isfinite(c.scale) && c.scale > 0.0)) {
+    *msg << "Problem: " << kind << " constraint " << index << " '" << c.name << "': scale = " << c.scale
+         << ", must be finite and > 0";
+  } else if (!(std::isfinite(c.tolerance) && c.tolerance >= 0.0)) {
+    *msg << "Problem: " << kind << " constraint " << index << " '" << c.name << "': tolerance = " << c.tolerance
+         << ", must be finite and >= 0";
+  } else if (!(std::isfinite(c.weight) && c.weight >= 0.0)) {
+    *msg << "Problem: " << kind << " constraint " << index << " '" << c.name << "': weight = " << c.weight
+         << ", must be finite and >= 0";
+  } else {
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool Problem::IsValid(std::string* error) const {
+  std::ostringstream msg;
+  bool ok = true;
+  if (variables.empty()) {
+    msg << "Problem: no decision variables";
+    ok = false;
+  }
+  for (std::size_t i = 0; ok && i < variables.size(); ++i) {
+    const Variable& v = variables[i];
+    if (!(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower < v.upper)) {
+      msg << "Problem: variable " << i << " '" << v.name << "': bounds [" << v.lower << ", " << v.upper
+          << "] must be finite with lower < upper";
+      ok = false;
+    } else if (!(std::isfinite(v.scale) && v.scale >= 0.0)) {
+      msg << "Problem: variable " << i << " '" << v.name << "': scale = " << v.scale
+          << ", must be finite and >= 0 (0 = use upper - lower)";
+      ok = false;
+    }
+  }
+  for (std::size_t i = 0; ok && i < inequalities.size(); ++i) ok = CheckConstraint(inequalities[i], "inequality", i, &msg);
+  for (std::size_t i = 0; ok && i < equalities.size(); ++i) ok = CheckConstraint(equalities[i], "equality", i, &msg);
+  if (ok && !objective) {
+    msg << "Problem: no objective callback set";
+    ok = false;
+  }
+  if (!ok && error != nullptr) *error = msg.str();
+  return ok;
+}
+
+void Problem::Validate() const {
+  std::string error;
+  if (!IsValid(&error)) throw std::invalid_argument(error);
+}
+
+Eigen::VectorXd Problem::Lower() const {
+  Eigen::VectorXd v(NumVariables());
+  for (int i = 0; i < NumVariables(); ++i) v[i] = variables[i].lower;
+  return v;
+}
+
+Eigen::VectorXd Problem::Upper() const {
+  Eigen::VectorXd v(NumVariables());
+  for (int i = 0; i < NumVariables(); ++i) v[i] = variables[i].upper;
+  return v;
+}
+
+Eigen::VectorXd Problem::StepRanges() const {
+  Eigen::VectorXd v(NumVariables());
+  for (int i = 0; i < NumVariables(); ++i) v[i] = variables[i].StepRange();
+  return v;
+}
+
+Evaluation Problem::MakeEvaluation() const {
+  Evaluation e;
+  e.inequality = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(inequalities.size()));
+  e.equality = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(equalities.size()));
+  return e;
+}
+
+Eigen::VectorXd Problem::Project(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd y = x;
+  for (int i = 0; i < NumVariables(); ++i) y[i] = std::clamp(y[i], variables[i].lower, variables[i].upper);
+  return y;
+}
+
+double PenalisedValue(const Problem& problem, const Evaluation& e) {
+  double merit = e.value;
+  for (std::size_t i = 0; i < problem.inequalities.size(); ++i) {
+    const Constraint& c = problem.inequalities[i];
+    const double v = std::max(0.0, e.inequality[static_cast<Eigen::Index>(i)]) / c.scale;
+    merit += c.weight * v * v;
+  }
+  for (std::size_t j = 0; j < problem.equalities.size(); ++j) {
+    const Constraint& c = problem.equalities[j];
+    const double v = std::max(0.0, std::abs(e.equality[static_cast<Eigen::Index>(j)]) - c.tolerance) / c.scale;
+    merit += c.weight * v * v;
+  }
+  return merit;
+}
+
+double MaxScaledViolation(const Problem& problem, const Evaluation& e) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < problem.inequalities.size(); ++i) {
+    const Constraint& c = problem.inequalities[i];
+    worst = std::max(worst, (e.inequality[static_cast<Eigen::Index>(i)] - c.tolerance) / c.scale);
+  }
+  for (std::size_t j = 0; j < problem.equalities.size(); ++j) {
+    const Constraint& c = problem.equalities[j];
+    worst = std::max(worst, (std::abs(e.equality[static_cast<Eigen::Index>(j)]) - c.tolerance) / c.scale);
+  }
+  return worst;
+}
+
+bool IsFeasible(const Problem& problem, const Evaluation& e) { return MaxScaledViolation(problem, e) <= 0.0; }
+
+bool EvaluateObjective(const Problem& problem, const Eigen::VectorXd& x, int worker, Evaluation* out) {
+  const auto n_g = static_cast<Eigen::Index>(problem.inequalities.size());
+  const auto n_h = static_cast<Eigen::Index>(problem.equalities.size());
+  if (out->inequality.size() != n_g) out->inequality.resize(n_g);
+  if (out->equality.size() != n_h) out->equality.resize(n_h);
+  const EvaluationStatus status = problem.objective(x, worker, out);
+  if (out->inequality.size() != n_g || out->equality.size() != n_h) {
+    throw std::logic_error("Objective callback resized the constraint vectors of its Evaluation");
+  }
+  const bool ok = status == EvaluationStatus::kSuccess && std::isfinite(out->value) &&
+                  out->inequality.allFinite() && out->equality.allFinite();
+  if (!ok) out->value = std::numeric_limits<double>::infinity();
+  return ok;
+}
+
+}  // namespace rfekit::optim
