@@ -97,6 +97,8 @@ TEST(ModelFile, OnshoreExampleLoadsToTheStructDefaults) {
 }
 
 TEST(ModelFile, BuiltinModelIsTheOnshoreExample) {
+  // The embedded text is the file itself (an empty text would also load to the defaults).
+  EXPECT_EQ(std::string(kBuiltinModelToml), ReadInputFile(kSourceDir / "examples/onshore.toml"));
   ExpectSameModel(LoadBuiltinOnshoreModel(), crane::OnshoreCraneParams{});
 }
 
@@ -176,6 +178,20 @@ TEST(ModelFile, ABoomTableDescribesTheWholeBoom) {
   ASSERT_EQ(b.point_masses.size(), 1u);
   EXPECT_EQ(b.point_masses[0].inertia, 10.0);
   EXPECT_EQ(b.Length(), 30.0);
+}
+
+TEST(ModelFile, TheShortExampleOfTheDocsLoads) {
+  // docs/model-files.md, "A short example".
+  const auto p = LoadOnshoreModelFromString(
+      "[crane]\nphi0 = 55.0\n[boom]\nelements = 24\ndamping_ratio = 0.02\n"
+      "[[boom.section]]\nlength = 20.0\nEI = 2.0e9\nmass_per_length = 300.0\n"
+      "[[boom.section]]\nlength = 10.0\nEI = 1.2e9\nmass_per_length = 200.0\n"
+      "[[boom.point_mass]]\nposition = 30.0\nmass = 500.0\n"
+      "[load]\nmass = 8000.0\n[deck]\nheave_amplitude = 0.5\n");
+  EXPECT_EQ(p.boom.sections.size(), 2u);
+  EXPECT_EQ(p.load.mass, 8000.0);
+  EXPECT_EQ(p.deck.heave_amplitude, 0.5);
+  EXPECT_EQ(p.deck.mean_level, crane::DeckParams{}.mean_level);
 }
 
 TEST(ModelFile, SplineAndAccelerationNodesAreRead) {
