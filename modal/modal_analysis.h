@@ -27,10 +27,11 @@ enum class EigenMethod { kAuto, kDense, kSparse };
 
 struct ModalOptions {
   EigenMethod method = EigenMethod::kAuto;
-  // kAuto uses the dense path for n <= dense_threshold sdes, the sparse one above. The dense
-  // O(n^3) solve takes ~20 ms at n = 300 and ~0.15 s at n = 600 on the 2-core reference machine,
-  // while the sparse path is ~1 ms there (benchmarks/modal_benchmark.cpp).
-  int dense_threshold = 200;  // sdes, >= 0
+  // kAuto uses the dense path for n <= dense_threshold sdes, the sparse one above. Measured
+  // (10 modes, benchmarks/modal_benchmark.cpp, CPU time on the 2-core machine): dense 0.18 ms at
+  // n = 50, 9.5 ms at 200, 0.5 s at 800 (O(n^3)); sparse 0.07 ms at 50, 0.17 ms at 200, 4.6 ms at
+  // 5000 (~O(n)). The dense path stays for the small models where it costs nothing.
+  int dense_threshold = 40;  // sdes, >= 0
   double tolerance = 1e-13;   // relative residual of the Lanczos Ritz pairs, in (0, 1e-2]
   int max_iterations = 1000;  // Lanczos restarts, >= 1
   int lanczos_vectors = 0;    // ncv of the Krylov basis; 0 = min(n, max(2k + 1, k + 20))

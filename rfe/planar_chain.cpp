@@ -172,14 +172,15 @@ void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
     ws.velocity[i] = vi;
     // c_i = v_i x_m (S qd_i), S = [1, 0, 0].
     ws.bias_acc[i] = Eigen::Vector3d(0.0, vi[2] * v[i], -vi[1] * v[i]);
-    // Rigid-body inertia about the joint, centroid at (a, 0).
+    // Rigid-body inertia about the joint, centroid at (a, 0):
+    //   I = [[I_C + m a^2, 0, m a], [0, m, 0], [m a, 0, m]], momentum h = I v.
     const RigidElement& r = rfes[i];
     const double m = r.mass;
     const double ma = m * r.centroid;
-    Eigen::Matrix3d inertia;
-    inertia << r.inertia + ma * r.centroid, 0.0, ma, 0.0, m, 0.0, ma, 0.0, m;
-    ws.inertia_a[i] = inertia;
-    const Eigen::Vector3d h = inertia * vi;
+    const double io = r.inertia + ma * r.centroid;
+    Eigen::Matrix3d& inertia = ws.inertia_a[i];
+    inertia << io, 0.0, ma, 0.0, m, 0.0, ma, 0.0, m;
+    const Eigen::Vector3d h(io * vi[0] + ma * vi[2], m * vi[1], ma * vi[0] + m * vi[2]);
     // v x_f h = [v_x h_y - v_y h_x, -omega h_y, omega h_x].
     ws.bias_force[i] =
         Eigen::Vector3d(vi[1] * h[2] - vi[2] * h[1], -vi[0] * h[2], vi[0] * h[1]);
@@ -211,16 +212,34 @@ void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
     ws.d_inv[i] = d_inv;
     ws.u_scalar[i] = u;
     if (i == 0) break;
-    const Eigen::Matrix3d ia_reduced = ia - (d_inv * u_vec) * u_vec.transpose();
-    const Eigen::Vector3d pa =
-        ws.bias_force[i] + ia_reduced * ws.bias_acc[i] + (u * d_inv) * u_vec;
+    // Ia = IA - U U^T / D has a zero first row and column (Ia S = 0): only its lower 2 x 2
+    // block B is needed. With X = [[1, 0], [E p, E]], p = [0, lambda_{i-1}] and B' = E^T B E,
+    //   X^T Ia X = [[lambda^2 B'_11, lambda B'_01, lambda B'_11], [., B'], [., B']],
+    //   X^T f    = [f_0 + lambda (E^T f_lin)_y, E^T f_lin].
+    Eigen::Matrix2d b;
+    b(0, 0) = ia(1, 1) - d_inv * u_vec[1] * u_vec[1];
+    b(0, 1) = ia(1, 2) - d_inv * u_vec[1] * u_vec[2];
+    b(1, 0) = b(0, 1);
+    b(1, 1) = ia(2, 2) - d_inv * u_vec[2] * u_vec[2];
+    const Eigen::Vector3d& pb = ws.bias_force[i];
+    const Eigen::Vector3d& ci = ws.bias_acc[i];  // [0, c_x, c_y]
+    const Eigen::Vector2d pa_lin = pb.tail<2>() + b * ci.tail<2>() + (u * d_inv) * u_vec.tail<2>();
+    const double pa0 = pb[0] + u;  // U_0 u / D = u
     const double c = ws.cos_q[i];
     const double s = ws.sin_q[i];
     const double lp = rfes[i - 1].length;
-    Eigen::Matrix3d x;
-    x << 1.0, 0.0, 0.0, s * lp, c, s, c * lp, -s, c;
-    ws.inertia_a[i - 1].noalias() += x.transpose() * ia_reduced * x;
-    ws.bias_force[i - 1].noalias() += x.transpose() * pa;
+    Eigen::Matrix2d et;  // E^T = R(q_i)
+    et << c, -s, s, c;
+    const Eigen::Matrix2d bp = et * b * et.transpose();
+    Eigen::Matrix3d& parent = ws.inertia_a[i - 1];
+    parent(0, 0) += lp * lp * bp(1, 1);
+    parent(0, 1) += lp * bp(0, 1);
+    parent(1, 0) += lp * bp(0, 1);
+    parent(0, 2) += lp * bp(1, 1);
+    parent(2, 0) += lp * bp(1, 1);
+    parent.bottomRightCorner<2, 2>() += bp;
+    const Eigen::Vector2d g = et * pa_lin;
+    ws.bias_force[i - 1] += Eigen::Vector3d(pa0 + lp * g.y(), g.x(), g.y());
   }
 
   // Pass 3 (foot to tip): accelerations; gravity enters as the base acceleration -g.

@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "rfe/planar_chain.h"
+
 namespace rfekit::modal {
 namespace {
 
@@ -253,6 +255,51 @@ TEST(ModalBasis, AllModesReproduceTheFullLinearModel) {
   for (int j = 0; j < 30; ++j) {
     const double full = 1.0 / std::sqrt(es.eigenvalues()[29 - j]);
     EXPECT_LT(Relative(w[j], full), kFullModel) << j;
+  }
+}
+
+TEST(ModalBasis, AllModesEqualTheLinearisedPlanarChain) {
+  // The nonlinear chain (rfe/planar_chain.h) linearised at q = 0 with theta_0 free: its mass
+  // matrix H(0) transformed by diag(1, V) must be the modal block [[J_O, h^T], [h, I]], and its
+  // flexible frequencies (stiffness diag(0, c) from finite differences of the bias) those of the
+  // floating-frame system with m = n, to 1e-9 (MODELS.md 8).
+  constexpr double kFullModel = 1e-9;
+  const RfeModel model = RfeModel::Build(Stepped(24));
+  const int n = model.ElementCount();
+  const ModalBasis b = ComputeModalBasis(model, n);
+  rfe::PlanarChainWorkspace ws(model);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n + 1);
+  Eigen::MatrixXd h(n + 1, n + 1);
+  rfe::ChainMassMatrix(model, ws, zero, h);
+  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  t(0, 0) = 1.0;
+  t.bottomRightCorner(n, n) = b.shapes;
+  Eigen::MatrixXd modal = Eigen::MatrixXd::Identity(n + 1, n + 1);
+  modal(0, 0) = b.J_O;
+  modal.block(1, 0, n, 1) = b.h;
+  modal.block(0, 1, 1, n) = b.h.transpose();
+  EXPECT_LT((t.transpose() * h * t - modal).norm(), kFullModel * modal.norm());
+  // Linearised stiffness of the chain (no gravity): central differences of the bias.
+  Eigen::MatrixXd k(n + 1, n + 1);
+  const double step = 1e-7;
+  for (int j = 0; j <= n; ++j) {
+    Eigen::VectorXd qp = zero, qm = zero, bp(n + 1), bm(n + 1);
+    qp[j] = step;
+    qm[j] = -step;
+    rfe::ChainBiasForces(model, ws, qp, zero, Eigen::Vector2d::Zero(), {}, bp);
+    rfe::ChainBiasForces(model, ws, qm, zero, Eigen::Vector2d::Zero(), {}, bm);
+    k.col(j) = (bp - bm) / (2 * step);
+  }
+  EXPECT_LT(k.col(0).norm(), 1e-6 * k.norm());  // theta_0 is free
+  const Eigen::MatrixXd m_eff = h.bottomRightCorner(n, n) -
+                                h.block(1, 0, n, 1) * h.block(0, 1, 1, n) / h(0, 0);
+  const Eigen::VectorXd c = k.bottomRightCorner(n, n).diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(c.asDiagonal() * m_eff * c.asDiagonal(),
+                                                          Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd w = FloatingFrameFrequencies(b);
+  // The stiffness comes from finite differences (relative error ~1e-10 at this step).
+  for (int j = 0; j < n; ++j) {
+    EXPECT_LT(Relative(w[j], 1.0 / std::sqrt(es.eigenvalues()[n - 1 - j])), kFullModel) << j;
   }
 }
 
