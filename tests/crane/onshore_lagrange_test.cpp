@@ -136,7 +136,9 @@ void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& 
     x[0] -= 0.02 * std::abs(u(rng));  // lowering the boom keeps the luffing rope taut
     x[1] = 0.5 * u(rng);
     for (int k = 4; k < nq; ++k) x[k] += deformation_scale * u(rng);
-    for (int k = 0; k < nq; ++k) x[nq + k] = (k < 4 ? 0.3 : 10.0 * deformation_scale) * u(rng);
+    // Fast enough that the velocity-product terms (2 phi' p.p', centripetal) are well above
+    // the tolerance.
+    for (int k = 0; k < nq; ++k) x[nq + k] = (k < 4 ? 1.0 : 300.0 * deformation_scale) * u(rng);
     // Rope taut (alpha wound in by 0.1 m more) and load pressed 5 mm into the deck.
     CraneOutputs out;
     ASSERT_TRUE(system->Outputs(t, x, &out));
