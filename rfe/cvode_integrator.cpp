@@ -335,6 +335,9 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
     Check(CVodeSetMaxErrTestFails(m.cvode, options_.max_error_test_failures),
           "CVodeSetMaxErrTestFails");
     Check(CVodeSetMaxConvFails(m.cvode, options_.max_convergence_failures), "CVodeSetMaxConvFails");
+    if (options_.stability_limit_detection) {
+      Check(CVodeSetStabLimDet(m.cvode, SUNTRUE), "CVodeSetStabLimDet");
+    }
     Check(CVodeSetMaxHnilWarns(m.cvode, -1), "CVodeSetMaxHnilWarns");  // no t + h == t warnings
     if (options_.min_step > 0.0)
       Check(CVodeSetMinStep(m.cvode, options_.min_step), "CVodeSetMinStep");

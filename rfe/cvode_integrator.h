@@ -42,6 +42,9 @@ struct CvodeOptions {
   int max_error_test_failures = 7;     // per step (CVODE default 7); >= 1
   int max_convergence_failures = 10;   // per step (CVODE default 10); >= 1
   CvodeJacobian jacobian = CvodeJacobian::kDifferenceQuotient;
+  // BDF stability limit detection (CVodeSetStabLimDet): lowers the order when BDF 3-5 would be
+  // unstable for lightly damped oscillatory modes (eigenvalues near the imaginary axis).
+  bool stability_limit_detection = false;
 
   bool IsValid(std::string* error) const;
 };

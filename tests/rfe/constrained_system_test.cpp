@@ -191,8 +191,7 @@ TEST_P(DoublePendulum, AbsoluteCoordinatesMatchJointCoordinatesWithoutDrift) {
   EXPECT_NEAR(x[5], reference[1], kAngleTolerance);
   EXPECT_LT(monitor.max_position_, kDriftTolerance);
   EXPECT_LT(monitor.max_velocity_, kDriftTolerance);
-  RecordProperty("angle_difference",
-                 std::to_string((Eigen::Vector2d(x[2], x[5]) - reference).norm()));
+  RecordProperty("angle_difference", Sci((Eigen::Vector2d(x[2], x[5]) - reference).norm()));
   RecordProperty("max_drift", Sci(monitor.max_position_));
 }
 
