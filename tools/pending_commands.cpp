@@ -18,8 +18,6 @@ int NotYetImplemented(const char* name, const std::vector<std::string>& args) {
 }
 }  // namespace
 
-int RunSimulateCommand(const std::vector<std::string>& a) { return NotYetImplemented("simulate", a); }
-int RunVerifyCommand(const std::vector<std::string>& a) { return NotYetImplemented("verify", a); }
 int RunBenchCommand(const std::vector<std::string>& a) { return NotYetImplemented("bench", a); }
 int RunReductionCommand(const std::vector<std::string>& a) { return NotYetImplemented("reduction", a); }
 
