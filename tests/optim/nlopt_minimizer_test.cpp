@@ -140,11 +140,7 @@ TEST(NloptBobyqa, FindsAnOptimumOnTheBounds) {
 TEST(NloptMinimizer, RespectsTheEvaluationBudgetExactly) {
   Problem p = Rosenbrock();
   int calls = 0;
-  const Objective inner = p.objective;
-  p.objective = [&](const Eigen::VectorXd& x, int w, Evaluation* out) {
-    ++calls;
-    return inner(x, w, out);
-  };
+  testing::CountCalls(&p, &calls);
   const Summary s = Solve(NloptAlgorithm::kSbplx, p, Eigen::Vector2d(-1.2, 1.0), 57);
   EXPECT_EQ(s.evaluations, 57);
   EXPECT_EQ(calls, 57);

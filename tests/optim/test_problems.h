@@ -79,4 +79,13 @@ inline Problem SeparableQuadratic(int n) {
   return p;
 }
 
+// Wraps p->objective so that every call increments *calls (single-threaded use).
+inline void CountCalls(Problem* p, int* calls) {
+  const Objective inner = p->objective;
+  p->objective = [inner, calls](const Eigen::VectorXd& x, int worker, Evaluation* out) {
+    ++*calls;
+    return inner(x, worker, out);
+  };
+}
+
 }  // namespace rfekit::optim::testing
