@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "crane/onshore_forces.h"
 #include "crane/onshore_impl.h"
 #include "crane/planar_boom.h"
+#include "modal/modal_analysis.h"
 #include "rfe/rfe_model.h"
 
 namespace rfekit::crane {
@@ -103,43 +103,6 @@ int SolveNewton(Residual&& residual, const VectorXd& scale, VectorXd* z, double*
       "the luffing-rope anchor and stiffness and the boom data");
 }
 
-// Modal basis of the clamped RFE boom (MODELS.md 3.1), computed here from the RFE model's
-// linear matrices and coupling vectors: dense K v = w^2 M v, M-normalised, tip displacement > 0.
-modal::ModalBasis LocalModalBasis(const rfe::RfeModel& model, int m) {
-  modal::ModalBasis b;
-  b.modes = m;
-  b.elements = model.ElementCount();
-  b.length = model.Length();
-  b.mass = model.TotalMass();
-  b.J_O = model.FootInertia();
-  b.S_1 = model.FirstMoment();
-  b.omega.resize(m);
-  b.shapes.resize(b.elements, m);
-  b.h.resize(m);
-  b.d.resize(m);
-  b.psi_tip.resize(m);
-  b.damping.resize(m, m);
-  if (m == 0) return b;
-  const Eigen::MatrixXd M = model.MassMatrix();
-  const Eigen::MatrixXd K = model.StiffnessMatrix();
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
-  if (eig.info() != Eigen::Success) {
-    throw std::runtime_error("OnshoreCrane: modal analysis of the boom failed");
-  }
-  const VectorXd t = model.TransverseInfluence(model.Length());
-  for (int k = 0; k < m; ++k) {
-    VectorXd v = eig.eigenvectors().col(k);  // ascending; V^T M V = I
-    if (t.dot(v) < 0.0) v = -v;
-    b.shapes.col(k) = v;
-    b.omega[k] = std::sqrt(eig.eigenvalues()[k]);
-  }
-  b.h = b.shapes.transpose() * model.RotationCoupling();
-  b.d = b.shapes.transpose() * model.GravityCoupling();
-  b.psi_tip = b.shapes.transpose() * t;
-  b.damping = b.shapes.transpose() * model.DampingMatrix() * b.shapes;
-  return b;
-}
-
 }  // namespace
 
 const char* ToString(BoomForm form) {
@@ -187,7 +150,7 @@ OnshoreCrane::OnshoreCrane(const OnshoreCraneParams& params, const OnshoreCraneO
                                 std::to_string(n) + "), got " + std::to_string(options.modes));
   }
   const int m = options.form == BoomForm::kModal ? options.modes : 0;
-  I.basis = LocalModalBasis(I.model, m);
+  I.basis = modal::ComputeModalBasis(I.model, m);  // m = 0: J_O and S_1 only
   I.n_q = 4 + (options.form == BoomForm::kFull ? n : m);
 
   CraneConstants& c = I.constants;

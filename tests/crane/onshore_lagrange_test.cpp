@@ -168,6 +168,8 @@ void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& 
     const Eigen::MatrixXd A = mass(q);
     const VectorXd Adot_v =
         (mass(q + kFdStep * v) - mass(q - kFdStep * v)) * v / (2.0 * kFdStep);
+    // Round-off floor of the central differences: 10 eps |E| / h (|V| ~ 3e6 J: ~0.07 N).
+    const double floor = 10.0 * 2.2e-16 * (std::abs(e.V(q)) + e.T(q, v)) / kFdStep;
     for (int k = 0; k < nq; ++k) {
       const VectorXd dq = kFdStep * VectorXd::Unit(nq, k);
       const double dT = (e.T(q + dq, v) - e.T(q - dq, v)) / (2.0 * kFdStep);
@@ -177,7 +179,7 @@ void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& 
       const double residual = Aa + Adot_v[k] - dT + dV - Q_nc;
       const double scale = std::abs(Aa) + std::abs(Adot_v[k]) + std::abs(dT) + std::abs(dV) +
                            std::abs(Q_nc);
-      EXPECT_LE(std::abs(residual), kRelativeTolerance * scale + 1e-6)
+      EXPECT_LE(std::abs(residual), kRelativeTolerance * scale + floor)
           << ToString(options.form) << " trial " << trial << " coordinate "
           << crane.CoordinateNames()[k] << ": A q'' = " << Aa << ", dV/dq = " << dV;
     }
