@@ -13,7 +13,8 @@
 // Right-hand-side failures (Derivative() false, or a non-finite derivative) are reported to CVODE
 // as recoverable, so it retries with a smaller step. One CvodeIntegrator owns a SUNContext and the
 // CVODE memory and reuses them across Integrate() calls of the same state size (CVodeReInit);
-// build one per thread. Not copyable; movable.
+// build one per thread. Not copyable; movable. Nothing is allocated per step with
+// jacobian = kSystem; SUNDIALS 6.4's DQ Jacobian allocates 3 small blocks per Jacobian evaluation.
 
 #include <Eigen/Core>
 #include <cstdint>

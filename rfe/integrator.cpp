@@ -40,25 +40,26 @@ namespace internal {
 
 void CheckIntegrateArguments(const char* integrator, const OdeSystem& system, double t0,
                              double t_end, Eigen::Ref<const Eigen::VectorXd> x) {
-  const std::string who = std::string(integrator) + "::Integrate: ";
+  // Built only on error: the success path must not allocate.
+  auto who = [integrator] { return std::string(integrator) + "::Integrate: "; };
   if (system.StateSize() <= 0) {
-    throw std::invalid_argument(who + "system.StateSize() = " + std::to_string(system.StateSize()) +
-                                "; expected > 0");
+    throw std::invalid_argument(
+        who() + "system.StateSize() = " + std::to_string(system.StateSize()) + "; expected > 0");
   }
   if (x.size() != system.StateSize()) {
-    throw std::invalid_argument(who + "x has size " + std::to_string(x.size()) +
+    throw std::invalid_argument(who() + "x has size " + std::to_string(x.size()) +
                                 " but system.StateSize() = " + std::to_string(system.StateSize()));
   }
   if (!std::isfinite(t0) || !std::isfinite(t_end) || t_end < t0) {
     std::ostringstream out;
-    out << who << "the interval [t0, t_end] = [" << t0 << ", " << t_end
+    out << who() << "the interval [t0, t_end] = [" << t0 << ", " << t_end
         << "] s must be finite with t_end >= t0 (only forward integration is supported)";
     throw std::invalid_argument(out.str());
   }
   const int bad = FirstNonFinite(x);
   if (bad >= 0) {
     std::ostringstream out;
-    out << who << "the initial state is not finite: " << system.StateName(bad) << " (x[" << bad
+    out << who() << "the initial state is not finite: " << system.StateName(bad) << " (x[" << bad
         << "]) = " << x[bad];
     throw std::invalid_argument(out.str());
   }

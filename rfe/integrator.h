@@ -46,8 +46,8 @@ const char* TerminationName(IntegrationTermination termination);
 
 struct IntegrationSummary {
   IntegrationTermination termination = IntegrationTermination::kNotRun;
-  std::string message = "Integrate() was not called";
-  std::string integrator;  // "rk4", "dormand_prince", "cvode_bdf"
+  std::string message = "not called";  // short: fits std::string's small buffer, no allocation
+  std::string integrator;              // "rk4", "dormand_prince", "cvode_bdf"
 
   double t_start = 0.0;              // s, t0
   double t_end = 0.0;                // s, the requested final time

@@ -1,0 +1,198 @@
+// No heap allocation in the hot paths: RK4 and Dormand-Prince integrations (after the workspace
+// is sized by a first call), MassMatrixSystem::Accelerations and the constrained solve (4); CVODE
+// allocates nothing per step with an analytic Jacobian. Counted by interposing malloc (glibc: the
+// executable's definition takes precedence over libc's for every library, Eigen's aligned_malloc
+// and operator new included). Skipped under sanitizers, which interpose malloc themselves.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+
+#include "rfe/constrained_system.h"
+#include "rfe/cvode_integrator.h"
+#include "rfe/dormand_prince_integrator.h"
+#include "rfe/rk4_integrator.h"
+#include "tests/rfe/integrator_test_systems.h"
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define RFEKIT_NO_MALLOC_HOOK 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__GLIBC__)
+#define RFEKIT_NO_MALLOC_HOOK 1
+#endif
+
+#ifndef RFEKIT_NO_MALLOC_HOOK
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* malloc(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+  return __libc_malloc(size);
+}
+#endif
+
+namespace rfekit::rfe {
+namespace {
+
+// Counts the allocations of `f()`.
+template <typename F>
+long Allocations(F&& f) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  f();
+  return 0;
+#else
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+#endif
+}
+
+// 7 coupled oscillators, 14 states (the size of a reduced crane model).
+class Linear14 final : public OdeSystem {
+ public:
+  Linear14() : a_(Eigen::MatrixXd::Zero(14, 14)) {
+    for (int i = 0; i < 7; ++i) {
+      a_(i, 7 + i) = 1.0;
+      a_(7 + i, i) = -(1.0 + i) * (1.0 + i);
+      a_(7 + i, 7 + i) = -0.05;
+    }
+  }
+  int StateSize() const override { return 14; }
+  bool Derivative(double, Eigen::Ref<const Eigen::VectorXd> x,
+                  Eigen::Ref<Eigen::VectorXd> xdot) override {
+    xdot.noalias() = a_ * x;
+    return true;
+  }
+  bool HasJacobian() const override { return true; }
+  bool Jacobian(double, Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<Eigen::MatrixXd> j) override {
+    j = a_;
+    return true;
+  }
+
+ private:
+  Eigen::MatrixXd a_;
+};
+
+class MaxObserver final : public IntegrationObserver {
+ public:
+  bool OnStep(double, Eigen::Ref<const Eigen::VectorXd> x, std::int64_t,
+              const DenseOutput* dense) override {
+    max_ = std::max(max_, x.cwiseAbs().maxCoeff());
+    if (dense != nullptr) dense->Evaluate(0.5 * (dense->StepBegin() + dense->StepEnd()), mid_);
+    return true;
+  }
+  double max_ = 0.0;
+  Eigen::VectorXd mid_ = Eigen::VectorXd::Zero(14);
+};
+
+TEST(Allocation, Rk4IntegrateAllocatesNothingOnceSized) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by a sanitizer";
+#endif
+  Linear14 system;
+  Rk4Integrator rk4(Rk4Options{.step = 1e-3});
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(14, 0.1);
+  MaxObserver observer;
+  rk4.Integrate(system, 0.0, 0.01, x, &observer);  // sizes the workspace
+  IntegrationSummary summary;
+  EXPECT_EQ(Allocations([&] { summary = rk4.Integrate(system, 0.0, 9.0, x, &observer); }), 0);
+  EXPECT_EQ(summary.steps, 9000);
+}
+
+TEST(Allocation, DormandPrinceIntegrateAllocatesNothingOnceSized) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by a sanitizer";
+#endif
+  Linear14 system;
+  DormandPrinceIntegrator dopri;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(14, 0.1);
+  MaxObserver observer;
+  dopri.Integrate(system, 0.0, 0.01, x, &observer);
+  IntegrationSummary summary;
+  EXPECT_EQ(Allocations([&] { summary = dopri.Integrate(system, 0.0, 9.0, x, &observer); }), 0);
+  EXPECT_GT(summary.steps, 100);
+}
+
+TEST(Allocation, CvodeAllocatesNothingPerStep) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by a sanitizer";
+#endif
+  // CVODE may allocate in CVodeReInit; what matters is that the count does not grow with steps.
+  // With the analytic Jacobian: SUNDIALS 6.4's difference-quotient Jacobian (cvLsDenseDQJac)
+  // clones an empty N_Vector, i.e. allocates 3 small blocks, per Jacobian evaluation.
+  Linear14 system;
+  CvodeOptions options;
+  options.jacobian = CvodeJacobian::kSystem;
+  CvodeIntegrator cvode(options);
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(14, 0.1);
+  cvode.Integrate(system, 0.0, 0.01, x);
+  IntegrationSummary short_run, long_run;
+  const long a = Allocations([&] { short_run = cvode.Integrate(system, 0.0, 1.0, x); });
+  const long b = Allocations([&] { long_run = cvode.Integrate(system, 0.0, 9.0, x); });
+  EXPECT_GT(long_run.steps, 2 * short_run.steps);
+  EXPECT_EQ(a, b);
+}
+
+// A one-dof pendulum as a constrained point mass: q = (x, y), g = (x^2 + y^2 - L^2) / 2.
+class PointPendulum final : public ConstrainedSystem {
+ public:
+  int Dof() const override { return 2; }
+  int ConstraintCount() const override { return 1; }
+  bool MassMatrix(double, Eigen::Ref<const Eigen::VectorXd>,
+                  Eigen::Ref<Eigen::MatrixXd> a) override {
+    a.setIdentity();
+    return true;
+  }
+  bool Forces(double, Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<const Eigen::VectorXd>,
+              Eigen::Ref<Eigen::VectorXd> f) override {
+    f << 0.0, -9.81;
+    return true;
+  }
+  bool ConstraintJacobian(double, Eigen::Ref<const Eigen::VectorXd> q,
+                          Eigen::Ref<Eigen::MatrixXd> d) override {
+    d = q;
+    return true;
+  }
+  bool ConstraintRhs(double, Eigen::Ref<const Eigen::VectorXd>, Eigen::Ref<const Eigen::VectorXd> v,
+                     Eigen::Ref<Eigen::VectorXd> rhs) override {
+    rhs[0] = -v.squaredNorm();
+    return true;
+  }
+  bool Constraints(double, Eigen::Ref<const Eigen::VectorXd> q,
+                   Eigen::Ref<Eigen::VectorXd> g) override {
+    g[0] = 0.5 * (q.squaredNorm() - 1.0);
+    return true;
+  }
+};
+
+TEST(Allocation, ConstrainedSolveAllocatesNothing) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by a sanitizer";
+#endif
+  PointPendulum model;
+  for (SaddlePointSolver solver : {SaddlePointSolver::kSchurComplement, SaddlePointSolver::kLu}) {
+    ConstrainedMechanicalSystem system(
+        model, ConstraintOptions{.baumgarte_alpha = 1.0, .baumgarte_beta = 1.0, .solver = solver});
+    SecondOrderOde ode(system);
+    Rk4Integrator rk4(Rk4Options{.step = 1e-3});
+    Eigen::VectorXd x(4);
+    x << 1.0, 0.0, 0.0, 0.0;
+    rk4.Integrate(ode, 0.0, 0.01, x);
+    EXPECT_EQ(Allocations([&] { rk4.Integrate(ode, 0.0, 1.0, x); }), 0);
+    // Energy check of the physics: from rest at height 0, |v|^2 / 2 = -g y (exact to RK4 error).
+    EXPECT_NEAR(0.5 * x.tail(2).squaredNorm(), -9.81 * x[1], 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace rfekit::rfe
