@@ -159,9 +159,10 @@ double DopriError(OdeSystem& system, const Eigen::Vector2d& exact_end, double to
   return (x - exact_end).cwiseAbs().maxCoeff();
 }
 
-// Local error per unit step is controlled to tol; over ~3 periods the global error stays within a
-// small multiple of tol (measured <= 2.1 tol); 10 leaves room without hiding an order loss.
-constexpr double kGlobalOverTol = 10.0;
+// Local error per step is controlled to tol; the global error at 10 s (3.2 periods) is a modest
+// multiple of it since the phase error grows linearly with time: measured 1.8-7.4 tol (PI) and
+// 2.6-9.8 tol (standard controller) over tol = 1e-4..1e-10. 20 leaves margin for neither more.
+constexpr double kGlobalOverTol = 20.0;
 
 TEST(DormandPrinceIntegrator, MeetsItsToleranceAndTheErrorScalesWithIt) {
   HarmonicOscillator undamped(2.0);
@@ -177,11 +178,11 @@ TEST(DormandPrinceIntegrator, MeetsItsToleranceAndTheErrorScalesWithIt) {
       const double error = DopriError(system, exact, tol, &summary);
       EXPECT_LT(error, kGlobalOverTol * tol) << "system " << which << " tol " << tol;
       if (previous_error > 0.0) {
-        // Tolerance proportionality: two decades of tol give about two decades of error
-        // (order 5 controller: steps grow by 100^(1/5) = 2.5). Accept a factor [10, 1000].
+        // Tolerance proportionality: two decades of tol give two decades of error (measured
+        // 68-130; the steps grow by about 100^(1/5) = 2.5). Accept a factor [30, 300].
         const double ratio = previous_error / error;
-        EXPECT_GT(ratio, 10.0) << "system " << which << " tol " << tol;
-        EXPECT_LT(ratio, 1000.0) << "system " << which << " tol " << tol;
+        EXPECT_GT(ratio, 30.0) << "system " << which << " tol " << tol;
+        EXPECT_LT(ratio, 300.0) << "system " << which << " tol " << tol;
         EXPECT_GT(summary.steps, previous_steps);
       }
       previous_error = error;
@@ -234,7 +235,7 @@ TEST(CvodeIntegrator, SolvesTheOscillatorWithDqAndAnalyticJacobians) {
       ASSERT_EQ(summary.termination, IntegrationTermination::kSuccess) << summary.BriefReport();
       EXPECT_EQ(summary.t_final, 10.0);
       // BDF's global error is a larger multiple of rtol than an explicit RK's (order <= 5,
-      // error constant ~ 1): measured 2e-8 at rtol 1e-10.
+      // error constant ~ 1): measured 4.2e-8 at rtol 1e-10 (871 steps).
       EXPECT_LT((x - system.Exact(10.0, x0)).cwiseAbs().maxCoeff(), 1e-6);
       EXPECT_GT(summary.jacobian_evaluations, 0);
     }
