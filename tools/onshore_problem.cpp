@@ -59,7 +59,7 @@ OnshoreDriveProblem::OnshoreDriveProblem(const crane::OnshoreCrane& crane,
     // (19) with alpha'' piecewise linear: alpha'(t_B) = alpha'(t_A) + c . decision = 0.
     const double alpha_dot_0 = crane.InitialState()[crane.CoordinateCount() + 1];
     elimination_ = std::make_unique<optim::LinearElimination>(layout_.IntegralCoefficients(),
-                                                              -alpha_dot_0, n - 1);
+                                                              -alpha_dot_0, layout_.n1);
   }
 
   for (int i = 0; i < options.workers; ++i) {

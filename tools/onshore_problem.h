@@ -8,9 +8,12 @@
 //    by [torque_drive.min, torque_drive.max] (20); (18) and (19) are inequality constraints;
 //  - acceleration variant: drum accelerations alpha'' in rad/s^2, boxed by
 //    [acceleration_drive.min, .max]; the drum stop (19) alpha'(t_B) = 0 is linear in the decision
-//    and is imposed exactly by eliminating the last braking node (the optimiser sees n1 + n2
-//    variables); the eliminated node's bounds, the needed-torque bounds (20) and (18) are
-//    inequality constraints.
+//    and is imposed exactly by eliminating the steady-phase value alpha''(t_R..t_H) (the
+//    optimiser sees n1 + n2 variables). The steady node has the largest weight in the integral
+//    (t_H - t_R plus half a sub-interval each side), so a move of another node changes it least:
+//    eliminating the last braking node instead (weight half a sub-interval) made every move of
+//    the pattern search swing that node across its bounds and stalled the search. The eliminated
+//    node's bounds, the needed-torque bounds (20) and (18) are inequality constraints.
 // Every constraint of the crane's SimulationResult becomes g = +-(value - limit) <= 0, tightened
 // by a verification margin (see OnshoreProblemOptions) so that the reduced model's optimum stays
 // feasible when it is replayed on the full RFE model. Diverged simulations are failed evaluations.

@@ -31,6 +31,7 @@ optim::MultiStartSummary Optimise(const OnshoreDriveProblem& problem, const Stud
   optim::MinimizerOptions minimizer_options;
   minimizer_options.max_evaluations = options.max_evaluations;
   minimizer_options.step_tolerance = options.step_tolerance;
+  minimizer_options.initial_step_fraction = options.initial_step;
   minimizer_options.threads = options.starts == 1 ? options.threads : 1;
   const auto minimizer = optim::MakeMinimizer(options.method, minimizer_options);
   optim::ProgressCallback progress;
@@ -91,6 +92,8 @@ bool StudyOptions::IsValid(std::string* error) const {
     e = "--max-evaluations must be >= 1, got " + std::to_string(max_evaluations);
   } else if (!(step_tolerance > 0.0 && step_tolerance < 1.0)) {
     e = "step tolerance must be in (0, 1), got " + std::to_string(step_tolerance);
+  } else if (!(initial_step > 0.0 && initial_step <= 1.0)) {
+    e = "--initial-step must be in (0, 1], got " + std::to_string(initial_step);
   } else if (full_elements < 0) {
     e = "--elements must be >= 1, got " + std::to_string(full_elements);
   } else {

@@ -27,6 +27,7 @@ struct StudyOptions {
   int threads = 1;               // worker threads, >= 1 (results do not depend on it)
   int max_evaluations = 600;     // per start, >= 1
   double step_tolerance = 1e-3;  // relative step at which a pattern search stops, (0, 1)
+  double initial_step = 0.1;     // initial step as a fraction of each variable's range, (0, 1]
   int full_elements = 0;         // sdes of the full model; 0 = the model file's
   bool optimise_rigid_too = true;  // also optimise on m = 0 (curve II of the paper's Fig. 5/8)
   OnshoreProblemOptions problem;   // penalty scales and verification margins

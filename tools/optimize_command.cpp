@@ -42,6 +42,10 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
       ("threads", po::value<int>()->default_value(DefaultThreads()),
        "worker threads (results do not depend on it)")
       ("max-evaluations", po::value<int>()->default_value(600), "evaluation budget per start")
+      ("initial-step", po::value<double>()->default_value(0.1),
+       "initial step of the search as a fraction of each variable's range")
+      ("penalty-weight", po::value<double>()->default_value(100.0),
+       "weight w of the exterior quadratic penalty (MODELS.md 7.2)")
       ("elements", po::value<int>(), "sdes of the full RFE model used for the verification")
       ("no-rigid", po::bool_switch(), "skip the extra optimisation on the rigid boom (curve II)")
       ("out", po::value<std::string>()->default_value("out/optimize"), "output folder")
@@ -75,6 +79,9 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   RequireRange("threads", study.threads, 1, 1024);
   study.max_evaluations = vm["max-evaluations"].as<int>();
   RequireRange("max-evaluations", study.max_evaluations, 1, 1e8);
+  study.initial_step = vm["initial-step"].as<double>();
+  study.problem.penalty_weight = vm["penalty-weight"].as<double>();
+  RequireRange("penalty-weight", study.problem.penalty_weight, 1e-6, 1e12);
   if (vm.count("elements")) {
     study.full_elements = vm["elements"].as<int>();
     RequireRange("elements", study.full_elements, 1, 100000);
@@ -102,6 +109,8 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
                         {"seed", study.seed},
                         {"threads", study.threads},
                         {"max_evaluations", study.max_evaluations},
+                        {"initial_step", study.initial_step},
+                        {"penalty_weight", study.problem.penalty_weight},
                         {"elements", study.full_elements},
                         {"optimise_rigid_too", study.optimise_rigid_too},
                         {"out", vm["out"].as<std::string>()}};

@@ -48,8 +48,9 @@ std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png
   s << "plot ";
   for (size_t i = 0; i < spec.series.size(); ++i) {
     if (i) s << ", \\\n     ";
+    // Series titles are plain text (model names hold underscores); axis labels stay enhanced.
     s << "$d" << i << " using 1:2 with " << spec.series[i].style << " title "
-      << Quote(spec.series[i].title);
+      << Quote(spec.series[i].title) << " noenhanced";
   }
   s << "\nunset output\n";
   return s.str();
