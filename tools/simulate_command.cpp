@@ -10,6 +10,7 @@
 #include "tools/cli.h"
 #include "tools/command_line.h"
 #include "tools/drive_csv.h"
+#include "tools/drive_input.h"
 #include "tools/input_error.h"
 #include "tools/model_file.h"
 #include "tools/onshore_problem.h"
@@ -30,28 +31,6 @@ crane::IntegratorKind ParseIntegrator(const std::string& text) {
   if (text == "dopri5") return crane::IntegratorKind::kDormandPrince;
   if (text == "cvode") return crane::IntegratorKind::kCvode;
   throw UsageError("--integrator must be default, rk4, dopri5 or cvode, got '" + text + "'");
-}
-
-// The drive function of a drive CSV in decision units: when its nodes are the lift's three-phase
-// nodes, the model's parameterisation (linear or three-phase spline) is used exactly; otherwise
-// the nodes are interpolated piecewise linearly, or by a natural cubic spline when the model
-// asks for splines.
-optim::DriveFunction DriveFromCsv(const DriveCsv& csv, const optim::ThreePhaseLayout& layout) {
-  const Eigen::Map<const Eigen::VectorXd> t(csv.t.data(), static_cast<Eigen::Index>(csv.t.size()));
-  const Eigen::Map<const Eigen::VectorXd> v(csv.value.data(),
-                                            static_cast<Eigen::Index>(csv.value.size()));
-  const Eigen::VectorXd nodes = layout.NodeTimes();
-  if (t.size() == nodes.size() && (t - nodes).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + nodes.cwiseAbs().maxCoeff()) &&
-      std::abs(v[layout.n1] - v[layout.n1 + 1]) <= 1e-12 * (1.0 + std::abs(v[layout.n1]))) {
-    return layout.Build(layout.NodesToDecision(v));
-  }
-  optim::DriveFunction f;
-  if (layout.interpolation == optim::DriveInterpolation::kCubicSpline) {
-    f.SetCubicSpline(t, v, optim::EndCondition::kNatural, optim::EndCondition::kNatural);
-  } else {
-    f.SetPiecewiseLinear(t, v);
-  }
-  return f;
 }
 
 struct SimulateRequest {

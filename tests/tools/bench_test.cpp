@@ -1,0 +1,92 @@
+// `rfekit bench` (DESIGN.md 7): the JSON contract (models named rigid, modal-3, full, full-5x with
+// {name, dof, rhs_ns, lift_seconds, steps, integrator}, ratios, the same-integrator list and the
+// machine), on a 4-element copy of the built-in model with one repetition so that it runs in
+// about a second. Timings themselves are never asserted (they are measurements, not results).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.h"
+
+namespace rfekit::tools {
+namespace {
+
+using rfekit::testing::RunRfekit;
+
+std::string SmallModel(const std::filesystem::path& dir) {
+  std::ifstream in(std::string(RFEKIT_SOURCE_DIR) + "/examples/onshore.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string key = "elements = 20";
+  const size_t at = s.find(key);
+  if (at == std::string::npos) return "";
+  s.replace(at, key.size(), "elements = 4");
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "small.toml";
+  std::ofstream(path) << s;
+  return path.string();
+}
+
+TEST(BenchCommand, JsonContract) {
+  const auto dir = std::filesystem::temp_directory_path() / ("rfekit_bench_" + std::to_string(::getpid()));
+  const std::string model = SmallModel(dir);
+  ASSERT_FALSE(model.empty()) << "examples/onshore.toml no longer has 'elements = 20'";
+  const auto json_path = dir / "bench.json";
+  const auto r = RunRfekit("bench '" + model + "' --repeat 1 --rhs-loops 1 --quiet --json '" +
+                           json_path.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("modal-3"));  // the table on stdout
+  std::ifstream in(json_path);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["models"].size(), 4u);
+  const char* names[] = {"rigid", "modal-3", "full", "full-5x"};
+  const int dofs[] = {4, 7, 4 + 4, 4 + 20};
+  for (int i = 0; i < 4; ++i) {
+    const auto& m = j["models"][i];
+    EXPECT_EQ(m["name"], names[i]);
+    EXPECT_EQ(m["dof"], dofs[i]) << names[i];
+    for (const char* field : {"rhs_ns", "lift_seconds"}) {
+      ASSERT_TRUE(m[field].is_number()) << names[i] << "." << field;
+      EXPECT_GT(m[field].get<double>(), 0.0) << names[i] << "." << field;
+    }
+    EXPECT_GT(m["steps"].get<long>(), 0) << names[i];
+    EXPECT_TRUE(m["ok"].get<bool>()) << names[i];
+  }
+  EXPECT_EQ(j["models"][0]["integrator"], "rk4");
+  EXPECT_EQ(j["models"][1]["integrator"], "rk4");
+  EXPECT_EQ(j["models"][2]["integrator"], "cvode_bdf");
+  EXPECT_EQ(j["models"][3]["integrator"], "cvode_bdf");
+  EXPECT_EQ(j["models"][3]["elements"], 20);
+  for (const char* ratio : {"full/modal-3", "modal-3/rigid", "full-5x/full"}) {
+    ASSERT_TRUE(j["ratios"].contains(ratio)) << ratio;
+    EXPECT_GT(j["ratios"][ratio]["rhs_ns"].get<double>(), 0.0) << ratio;
+    EXPECT_GT(j["ratios"][ratio]["lift_seconds"].get<double>(), 0.0) << ratio;
+  }
+  // Same integrator: CVODE for the four models, plus the full model with RK4.
+  ASSERT_EQ(j["same_integrator"].size(), 5u);
+  int cvode = 0, rk4 = 0;
+  for (const auto& m : j["same_integrator"]) {
+    cvode += m["integrator"] == "cvode_bdf";
+    rk4 += m["integrator"] == "rk4";
+  }
+  EXPECT_EQ(cvode, 4);
+  EXPECT_EQ(rk4, 1);
+  EXPECT_TRUE(j["machine"].is_object());
+  EXPECT_TRUE(j.contains("provenance"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BenchCommand, BadRepeatExitsTwo) {
+  const auto r = RunRfekit("bench --repeat 0 --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("repeat"));
+}
+
+}  // namespace
+}  // namespace rfekit::tools
