@@ -21,7 +21,9 @@ struct StudyOptions {
   crane::DriveVariant variant = crane::DriveVariant::kTorque;
   crane::BoomForm boom = crane::BoomForm::kModal;  // the reduced model: kRigid or kModal
   int modes = 3;                 // m for kModal, >= 1
-  std::string method = "hooke-jeeves";  // optim::MinimizerNames()
+  // optim::MinimizerNames(); COBYLA is the default: on the default study and its variants it
+  // reaches lower feasible Omega than Hooke-Jeeves in fewer evaluations (docs/optimisation.md).
+  std::string method = "cobyla";
   int starts = 1;                // multi-start runs, >= 1 (start 0 is the model's initial drive)
   std::uint64_t seed = 1;        // of the multi-start points
   int threads = 1;               // worker threads, >= 1 (results do not depend on it)

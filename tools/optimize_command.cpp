@@ -35,7 +35,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
       ("boom", po::value<std::string>()->default_value("modal"),
        "reduced model to optimise on: rigid or modal")
       ("modes", po::value<int>()->default_value(3), "modal coordinates m (0 = rigid boom)")
-      ("method", po::value<std::string>()->default_value("hooke-jeeves"),
+      ("method", po::value<std::string>()->default_value("cobyla"),
        "optimiser: hooke-jeeves, cobyla, auglag-bobyqa, auglag-sbplx, sbplx, nelder-mead, bobyqa")
       ("starts", po::value<int>()->default_value(1), "multi-start runs K (start 1 = the model's drive)")
       ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the multi-start points")
