@@ -4,6 +4,7 @@
 // stdout with --json -).
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "tools/bench_study.h"
 #include "tools/cli.h"
@@ -12,6 +13,7 @@
 #include "tools/model_file.h"
 #include "tools/onshore_problem.h"
 #include "tools/output.h"
+#include "tools/plot.h"
 #include "tools/progress.h"
 
 namespace rfekit::tools {
@@ -24,6 +26,9 @@ int RunBenchCommand(const std::vector<std::string>& args) {
       ("rhs-loops", po::value<int>()->default_value(7), "timing loops of the rhs evaluation (median)")
       ("no-same-integrator", po::bool_switch(),
        "skip the same-integrator comparison (CVODE for all, the full model with RK4)")
+      ("sweep", po::value<std::string>(),
+       "also time the full model (CVODE) at these element counts, e.g. 10,20,50,100,200,500")
+      ("plot", po::value<std::string>(), "with --sweep: log-log PNG of cost against the element count")
       ("quiet", po::bool_switch(), "no progress on stderr");
   const auto parsed = ParseCommandLine("bench", "[MODEL] [options]", options, args);
   if (parsed.help_printed) return kExitSuccess;
@@ -35,6 +40,26 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   RequireRange("rhs-loops", bench.rhs_loops, 1, 1000);
   bench.same_integrator = !vm["no-same-integrator"].as<bool>();
   const bool quiet = vm["quiet"].as<bool>();
+  std::vector<int> sweep;
+  if (vm.count("sweep")) {
+    std::stringstream list(vm["sweep"].as<std::string>());
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      size_t used = 0;
+      int n = 0;
+      try {
+        n = std::stoi(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != item.size() || used == 0) {
+        throw UsageError("--sweep must be a comma-separated list of element counts, got '" + item + "'");
+      }
+      RequireRange("sweep", n, 1, 5000);
+      sweep.push_back(n);
+    }
+  }
+  if (vm.count("plot") && sweep.empty()) throw UsageError("--plot needs --sweep");
   const bool json_to_stdout = vm.count("json") && vm["json"].as<std::string>() == "-";
 
   const std::string model_name = parsed.model ? *parsed.model : std::string(kBuiltinSourceName);
@@ -47,6 +72,7 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   ProgressLine progress(quiet);
   bench.progress = [&](const std::string& text) { progress.Update(text, true); };
   const BenchResult result = RunBench(params, drive, bench);
+  const std::vector<SweepPoint> points = RunElementSweep(params, drive, sweep, bench);
   progress.Finish();
 
   nlohmann::json j;
@@ -72,11 +98,62 @@ int RunBenchCommand(const std::vector<std::string>& args) {
       "stability-limited step 0.8 * 2 sqrt(2) / omega_max",
       "rhs_ns: median over timing loops of one right-hand-side evaluation at the initial state "
       "with the hoist rope taut; lift_seconds: median wall time of `repeat` lifts"};
+  if (!points.empty()) {
+    std::vector<double> n, rhs, lift;
+    j["sweep"] = nlohmann::json::array();
+    for (const auto& p : points) {
+      j["sweep"].push_back({{"elements", p.elements}, {"dof", p.dof}, {"rhs_ns", p.rhs_ns},
+                            {"lift_seconds", p.lift_seconds}, {"steps", p.steps},
+                            {"rhs_evaluations", p.rhs_evaluations}, {"integrator", "cvode_bdf"},
+                            {"ok", p.ok}});
+      n.push_back(p.elements);
+      rhs.push_back(p.rhs_ns);
+      lift.push_back(p.lift_seconds);
+    }
+    j["sweep_slopes"] = {{"rhs_ns", LogLogSlope(n, rhs)}, {"lift_seconds", LogLogSlope(n, lift)}};
+    if (vm.count("plot")) {
+      PlotSpec spec;
+      spec.title = "Full RFE crane model: cost against the number of elements (CVODE BDF)";
+      spec.x_label = "elements n";
+      spec.y_label = "CPU time";
+      spec.log_x = spec.log_y = true;
+      PlotSeries a{"rhs evaluation [us]", {}, {}, "linespoints lw 2 pt 7"};
+      PlotSeries b{"9 s lift [s]", {}, {}, "linespoints lw 2 pt 5"};
+      for (const auto& p : points) {
+        a.x.push_back(p.elements);
+        a.y.push_back(1e-3 * p.rhs_ns);
+        b.x.push_back(p.elements);
+        b.y.push_back(p.lift_seconds);
+      }
+      spec.series = {a, b};
+      std::string error;
+      if (!RenderPlot(spec, vm["plot"].as<std::string>(), &error)) {
+        std::cerr << "warning: " << vm["plot"].as<std::string>() << ": " << error << "\n";
+      }
+    }
+  }
+  j["clock"] = "rhs_ns and lift_seconds: CPU time of the thread (CLOCK_THREAD_CPUTIME_ID); "
+               "rhs_wall_ns and lift_wall_seconds: wall clock";
   j["wall_seconds"] = result.wall_seconds;
   j["machine"] = Provenance()["machine"];
   j["provenance"] = Provenance();
 
-  const std::string table = BenchTable(result);
+  std::string table = BenchTable(result);
+  if (!points.empty()) {
+    table += "\nFull model (CVODE BDF) against the element count (CPU time):\n";
+    char line[160];
+    std::snprintf(line, sizeof line, "%6s %5s %12s %10s %8s %10s\n", "n", "dof", "rhs [ns]", "lift [s]", "steps", "rhs evals");
+    table += line;
+    for (const auto& p : points) {
+      std::snprintf(line, sizeof line, "%6d %5d %12.1f %10.4f %8lld %10lld%s\n", p.elements, p.dof, p.rhs_ns,
+                    p.lift_seconds, static_cast<long long>(p.steps), static_cast<long long>(p.rhs_evaluations),
+                    p.ok ? "" : "  FAILED");
+      table += line;
+    }
+    std::snprintf(line, sizeof line, "log-log slopes: rhs %.2f, lift %.2f\n",
+                  j["sweep_slopes"]["rhs_ns"].get<double>(), j["sweep_slopes"]["lift_seconds"].get<double>());
+    table += line;
+  }
   if (json_to_stdout) {
     std::cout << j.dump(2) << "\n";
     if (!quiet) std::cerr << table;

@@ -6,12 +6,21 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
+
+#include <time.h>
 
 namespace rfekit::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -30,7 +39,7 @@ crane::OnshoreCraneOptions FormOptions(crane::BoomForm form, int modes, int elem
 
 BenchEntry TimeModel(const std::string& name, const crane::OnshoreCrane& crane,
                      const crane::Drive& drive, const crane::SimulationOptions& simulation,
-                     int repeat, double rhs_ns) {
+                     int repeat, double rhs_ns, double rhs_wall_ns) {
   BenchEntry e;
   e.name = name;
   e.form = crane::ToString(crane.Options().form);
@@ -38,8 +47,9 @@ BenchEntry TimeModel(const std::string& name, const crane::OnshoreCrane& crane,
   e.elements = crane.Elements();
   e.modes = crane.Modes();
   e.rhs_ns = rhs_ns;
+  e.rhs_wall_ns = rhs_wall_ns;
   crane::SimulationResult r;
-  e.lift_seconds = MedianLiftSeconds(crane, drive, simulation, repeat, &r);
+  e.lift_seconds = MedianLiftSeconds(crane, drive, simulation, repeat, &r, &e.lift_wall_seconds);
   e.ok = r.ok;
   e.steps = r.steps;
   e.rhs_evaluations = r.rhs_evaluations;
@@ -56,7 +66,7 @@ BenchEntry TimeModel(const std::string& name, const crane::OnshoreCrane& crane,
 }  // namespace
 
 double MedianRhsNanoseconds(const crane::OnshoreCrane& crane, const crane::Drive& drive,
-                            int loops, double loop_seconds) {
+                            int loops, double loop_seconds, double* wall_ns) {
   if (loops < 1) throw std::invalid_argument("MedianRhsNanoseconds: loops must be >= 1");
   auto system = crane.MakeSystem(drive);
   Eigen::VectorXd x = crane.InitialState();
@@ -72,34 +82,40 @@ double MedianRhsNanoseconds(const crane::OnshoreCrane& crane, const crane::Drive
     if (s >= loop_seconds || calls >= (std::int64_t{1} << 30)) break;
     calls *= 2;
   }
-  std::vector<double> ns;
+  std::vector<double> ns, wall;
   volatile double sink = 0.0;
   for (int l = 0; l < loops; ++l) {
     const auto start = Clock::now();
+    const double cpu = ThreadCpuSeconds();
     for (std::int64_t k = 0; k < calls; ++k) {
       system->Derivative(t, x, xdot);
       t += 1e-9;  // a new time each call, as in an integration
     }
-    const double s = std::chrono::duration<double>(Clock::now() - start).count();
+    ns.push_back(1e9 * (ThreadCpuSeconds() - cpu) / static_cast<double>(calls));
+    wall.push_back(1e9 * std::chrono::duration<double>(Clock::now() - start).count() /
+                   static_cast<double>(calls));
     sink = sink + xdot[0];
-    ns.push_back(1e9 * s / static_cast<double>(calls));
   }
+  if (wall_ns != nullptr) *wall_ns = Median(wall);
   return Median(ns);
 }
 
 double MedianLiftSeconds(const crane::OnshoreCrane& crane, const crane::Drive& drive,
                          const crane::SimulationOptions& options, int repeats,
-                         crane::SimulationResult* result) {
+                         crane::SimulationResult* result, double* wall_seconds) {
   if (repeats < 1) throw std::invalid_argument("MedianLiftSeconds: repeats must be >= 1");
   crane::OnshoreSimulator simulator(crane);
-  std::vector<double> seconds;
+  std::vector<double> seconds, wall;
   crane::SimulationResult local;
   crane::SimulationResult* r = result != nullptr ? result : &local;
   for (int k = 0; k < repeats; ++k) {
     const auto start = Clock::now();
+    const double cpu = ThreadCpuSeconds();
     simulator.Run(drive, options, nullptr, r);
-    seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    seconds.push_back(ThreadCpuSeconds() - cpu);
+    wall.push_back(std::chrono::duration<double>(Clock::now() - start).count());
   }
+  if (wall_seconds != nullptr) *wall_seconds = Median(wall);
   return Median(seconds);
 }
 
@@ -137,16 +153,17 @@ BenchResult RunBench(const crane::OnshoreCraneParams& params, const crane::Drive
     say(std::string("bench: building ") + c.name);
     const crane::OnshoreCrane crane(params, FormOptions(c.form, 3, c.elements));
     say(std::string("bench: timing ") + c.name);
-    const double rhs_ns = MedianRhsNanoseconds(crane, drive, options.rhs_loops);
+    double rhs_wall_ns = 0.0;
+    const double rhs_ns = MedianRhsNanoseconds(crane, drive, options.rhs_loops, 2e-3, &rhs_wall_ns);
     // Headline: the integrator each model needs (kDefault: RK4 for reduced, CVODE for full).
     result.models.push_back(
-        TimeModel(c.name, crane, drive, crane::SimulationOptions(), options.repeat, rhs_ns));
+        TimeModel(c.name, crane, drive, crane::SimulationOptions(), options.repeat, rhs_ns, rhs_wall_ns));
     if (!options.same_integrator) continue;
     if (c.form == crane::BoomForm::kFull) {
       result.same_integrator.push_back(result.models.back());  // already CVODE
     } else {
       result.same_integrator.push_back(
-          TimeModel(c.name, crane, drive, cvode, options.repeat, rhs_ns));
+          TimeModel(c.name, crane, drive, cvode, options.repeat, rhs_ns, rhs_wall_ns));
     }
     if (c.form == crane::BoomForm::kFull && c.elements == n) {
       crane::SimulationOptions rk4;
@@ -155,11 +172,47 @@ BenchResult RunBench(const crane::OnshoreCraneParams& params, const crane::Drive
       rk4.t_end = params.lift.t_A + std::min(options.full_rk4_horizon,
                                              params.lift.t_B - params.lift.t_A);
       say(std::string("bench: timing ") + c.name + " with RK4 at " + std::to_string(rk4.dt) + " s");
-      result.same_integrator.push_back(TimeModel(c.name, crane, drive, rk4, 1, rhs_ns));
+      result.same_integrator.push_back(TimeModel(c.name, crane, drive, rk4, 1, rhs_ns, rhs_wall_ns));
     }
   }
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
+}
+
+double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
+  const size_t n = std::min(x.size(), y.size());
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  const double d = static_cast<double>(n) * sxx - sx * sx;
+  return d > 0.0 ? (static_cast<double>(n) * sxy - sx * sy) / d
+                 : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<SweepPoint> RunElementSweep(const crane::OnshoreCraneParams& params,
+                                        const crane::Drive& drive, const std::vector<int>& elements,
+                                        const BenchOptions& options) {
+  std::vector<SweepPoint> points;
+  for (const int n : elements) {
+    if (options.progress) options.progress("bench: sweep, full model with " + std::to_string(n) + " elements");
+    const crane::OnshoreCrane crane(params, FormOptions(crane::BoomForm::kFull, 3, n));
+    SweepPoint p;
+    p.elements = n;
+    p.dof = crane.Dof();
+    p.rhs_ns = MedianRhsNanoseconds(crane, drive, options.rhs_loops);
+    crane::SimulationResult r;
+    p.lift_seconds = MedianLiftSeconds(crane, drive, crane::SimulationOptions(), 1, &r);
+    p.steps = r.steps;
+    p.rhs_evaluations = r.rhs_evaluations;
+    p.ok = r.ok;
+    points.push_back(p);
+  }
+  return points;
 }
 
 nlohmann::json BenchEntryJson(const BenchEntry& e) {
@@ -171,6 +224,8 @@ nlohmann::json BenchEntryJson(const BenchEntry& e) {
   j["modes"] = e.modes;
   j["rhs_ns"] = e.rhs_ns;
   j["lift_seconds"] = e.lift_seconds;
+  j["rhs_wall_ns"] = e.rhs_wall_ns;
+  j["lift_wall_seconds"] = e.lift_wall_seconds;
   j["steps"] = e.steps;
   j["rhs_evaluations"] = e.rhs_evaluations;
   j["integrator"] = e.integrator;
@@ -225,7 +280,7 @@ std::string BenchTable(const BenchResult& result) {
       out += line;
     }
   };
-  table("Each model with the integrator it needs (RK4 for reduced, CVODE BDF for full):",
+  table("Each model with the integrator it needs (RK4 for reduced, CVODE BDF for full); CPU time:",
         result.models);
   if (!result.same_integrator.empty()) {
     out += "\n";

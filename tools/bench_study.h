@@ -21,18 +21,22 @@
 
 namespace rfekit::tools {
 
-// Median time of one OnshoreSystem::Derivative call (ns) at a representative state: the
+// Times are CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID) — the cost of the work,
+// robust on a shared machine where other processes take the cores — with the wall-clock time
+// alongside (`*wall` arguments, may be null). Every run here is single-threaded.
+//
+// Median CPU time of one OnshoreSystem::Derivative call (ns) at a representative state: the
 // crane's initial state with 0.3 rad of rope wound in, so the hoist rope is taut and every force
 // is active (as benchmarks/crane_benchmark.cpp). Each of `loops` timing loops runs enough calls
 // to last about `loop_seconds`; the median over the loops is returned. `loops` >= 1.
 double MedianRhsNanoseconds(const crane::OnshoreCrane& crane, const crane::Drive& drive,
-                            int loops = 7, double loop_seconds = 2e-3);
+                            int loops = 7, double loop_seconds = 2e-3, double* wall_ns = nullptr);
 
-// Median of `repeats` lifts (s, wall clock) with `drive` and `options`; `result` receives the
+// Median CPU time of `repeats` lifts (s) with `drive` and `options`; `result` receives the
 // last run (steps, rhs evaluations, objective...). `repeats` >= 1.
 double MedianLiftSeconds(const crane::OnshoreCrane& crane, const crane::Drive& drive,
                          const crane::SimulationOptions& options, int repeats,
-                         crane::SimulationResult* result);
+                         crane::SimulationResult* result, double* wall_seconds = nullptr);
 
 // An RK4 step that is stable for the linearised model: h = safety * 2.78 / rho, rho the largest
 // spectral radius of the finite-difference Jacobian of the right-hand side at the initial state
@@ -62,8 +66,10 @@ struct BenchEntry {
   int dof = 0;
   int elements = 0;        // n sdes of the RFE boom
   int modes = 0;           // m (n for the full model)
-  double rhs_ns = 0.0;     // ns per right-hand-side evaluation, median
-  double lift_seconds = 0.0;  // s, median wall time of one lift
+  double rhs_ns = 0.0;     // ns per right-hand-side evaluation, median (CPU time)
+  double lift_seconds = 0.0;  // s, median CPU time of one lift
+  double rhs_wall_ns = 0.0;   // ns, the same in wall-clock time
+  double lift_wall_seconds = 0.0;  // s, the same in wall-clock time
   std::int64_t steps = 0;
   std::int64_t rhs_evaluations = 0;
   std::string integrator;  // as reported by the simulator ("rk4", "cvode_bdf")
@@ -73,6 +79,26 @@ struct BenchEntry {
   double objective = 0.0;  // -, Omega (17) of the run
   bool ok = false;
 };
+
+// One point of the sweep over the element count of the full model (CVODE BDF).
+struct SweepPoint {
+  int elements = 0;
+  int dof = 0;
+  double rhs_ns = 0.0;        // CPU time
+  double lift_seconds = 0.0;  // CPU time, one lift (a single run)
+  std::int64_t steps = 0;
+  std::int64_t rhs_evaluations = 0;
+  bool ok = false;
+};
+
+// Least-squares slope of log(y) against log(x): the exponent p of y ~ x^p.
+double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y);
+
+// Times the full model (CVODE BDF, one lift each, rhs_ns median over `rhs_loops`) at each
+// element count of `elements`.
+std::vector<SweepPoint> RunElementSweep(const crane::OnshoreCraneParams& params,
+                                        const crane::Drive& drive, const std::vector<int>& elements,
+                                        const BenchOptions& options);
 
 struct BenchResult {
   std::vector<BenchEntry> models;           // headline: each with the integrator it needs

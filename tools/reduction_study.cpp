@@ -104,7 +104,7 @@ ModelRun RunModel(const crane::OnshoreCrane& crane, const crane::Drive& drive,
   for (const auto& w : recorded.warnings) run.warnings.push_back(w);
   if (!run.ok) return run;
   crane::SimulationResult timed;
-  run.lift_seconds = MedianLiftSeconds(crane, drive, simulation, options.timing_repeats, &timed);
+  run.lift_seconds = MedianLiftSeconds(crane, drive, simulation, options.timing_repeats, &timed);  // CPU time
   run.steps = timed.steps;
   run.rhs_evaluations = timed.rhs_evaluations;
   run.rhs_ns = MedianRhsNanoseconds(crane, drive, options.rhs_loops);

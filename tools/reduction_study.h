@@ -118,10 +118,10 @@ struct ModelRun {
   int dof = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();  // -, Omega (17)
   double max_rope_force = 0.0;     // N
-  double lift_seconds = 0.0;       // s, median wall time of one lift (no trajectory recorded)
+  double lift_seconds = 0.0;       // s, median CPU time of one lift (no trajectory recorded)
   std::int64_t steps = 0;
   std::int64_t rhs_evaluations = 0;
-  double rhs_ns = 0.0;             // ns per right-hand-side evaluation (median)
+  double rhs_ns = 0.0;             // ns per right-hand-side evaluation (median, CPU time)
   double rhs_per_second = 0.0;     // rhs evaluations per second of the lift: rhs_evaluations / lift_seconds
 };
 
