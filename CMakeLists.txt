@@ -14,6 +14,7 @@ endif()
 option(RFEKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RFEKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(RFEKIT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(RFEKIT_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 
 # Dependencies: Debian 12 packages only (see docs/building.md and tools/quickstart.sh).
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -51,4 +52,7 @@ if(RFEKIT_BUILD_TESTS)
 endif()
 if(RFEKIT_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(RFEKIT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)  # libFuzzer targets (clang only), docs/reliability.md
 endif()

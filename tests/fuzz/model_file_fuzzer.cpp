@@ -1,0 +1,63 @@
+// libFuzzer target: the model-file loader (tools/model_file.cpp). Any input must either load or
+// throw tools::InputError with a one-line message (plus an optional hint line) that starts with
+// the source name; anything else (a crash, a sanitizer report, another exception) is a finding.
+// A model that loads must hold only finite numbers where the struct documents a finite quantity.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include "tools/input_error.h"
+#include "tools/model_file.h"
+
+namespace {
+
+void Check(bool condition) {
+  if (!condition) std::abort();
+}
+
+void CheckMessage(const rfekit::tools::InputError& e) {
+  const std::string what = e.what();
+  Check(what.rfind("<fuzz>", 0) == 0);
+  const std::string first = what.substr(0, what.find("\n  hint: "));
+  Check(first.find('\n') == std::string::npos);
+  Check(first.find(": error: ") != std::string::npos);
+}
+
+void CheckBeam(const rfekit::rfe::BeamSpec& b) {
+  Check(!b.sections.empty());
+  Check(b.elements >= static_cast<int>(b.sections.size()));
+  for (const auto& s : b.sections) {
+    Check(std::isfinite(s.length) && s.length > 0.0);
+    Check(std::isfinite(s.EI) && s.EI > 0.0);
+    Check(std::isfinite(s.mass_per_length) && s.mass_per_length >= 0.0);
+  }
+  Check(std::isfinite(b.Length()));
+  for (const auto& m : b.point_masses) {
+    Check(m.position >= 0.0 && m.position <= b.Length() && std::isfinite(m.mass));
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    const auto p = rfekit::tools::LoadOnshoreModelFromString(text, "<fuzz>");
+    CheckBeam(p.boom);
+    Check(p.lift.t_A < p.lift.t_R && p.lift.t_R < p.lift.t_H && p.lift.t_H < p.lift.t_B);
+    Check(p.integration.dt > 0.0 && p.integration.dt <= p.lift.t_B - p.lift.t_A);
+    Check(std::isfinite(p.load.mass) && p.load.mass > 0.0);
+    Check(static_cast<int>(p.torque_drive.initial.size()) == p.lift.n1 + p.lift.n2 + 1);
+  } catch (const rfekit::tools::InputError& e) {
+    CheckMessage(e);
+  }
+  try {
+    CheckBeam(rfekit::tools::LoadBeamSpecFromString(text, "<fuzz>"));
+  } catch (const rfekit::tools::InputError& e) {
+    CheckMessage(e);
+  }
+  return 0;
+}
