@@ -1,0 +1,119 @@
+// The onshore study end to end (issue 5): a short lift with a small budget through the CLI,
+// checking the summary.json contract of DESIGN.md 7 and the files written; and the problem glue
+// (drive variants, exact drum stop in the acceleration variant) through the library.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.h"
+#include "tools/model_file.h"
+#include "tools/onshore_problem.h"
+#include "tools/onshore_study.h"
+
+namespace rfekit::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using rfekit::testing::RunRfekit;
+
+const std::string kShortLift = std::string(RFEKIT_TEST_DATA_DIR) + "/short_lift.toml";
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("rfekit_study_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(Study, ShortLiftEndToEndWritesTheContract) {
+  const fs::path out = FreshDir("e2e");
+  const auto r = RunRfekit("optimize '" + kShortLift +
+                           "' --max-evaluations 40 --no-rigid --quiet --threads 2 --out '" +
+                           out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"summary.json", "drive.csv", "initial.csv", "optimal.csv", "verification.csv",
+                        "report.html"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const auto s = ReadJson(out / "summary.json");
+  for (const char* key : {"variant", "boom", "modes", "method", "objective_initial",
+                          "objective_optimal", "evaluations", "wall_seconds", "decision",
+                          "constraints", "verification", "rfekit_version", "model", "options"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["variant"], "torque");
+  EXPECT_EQ(s["boom"], "modal");
+  EXPECT_EQ(s["modes"], 3);
+  EXPECT_EQ(s["method"], "cobyla");
+  EXPECT_EQ(s["decision"].size(), 5u);  // n1 + n2 + 1
+  EXPECT_LE(s["evaluations"].get<int>(), 40);
+  EXPECT_LE(s["objective_optimal"].get<double>(), s["objective_initial"].get<double>());
+  ASSERT_TRUE(s["constraints"].is_array());
+  for (const auto& c : s["constraints"]) {
+    for (const char* key : {"name", "value", "limit", "satisfied"}) EXPECT_TRUE(c.contains(key)) << key;
+  }
+  const auto& v = s["verification"];
+  for (const char* key : {"elements", "objective", "relative_difference", "constraints_satisfied",
+                          "wall_seconds"}) {
+    EXPECT_TRUE(v.contains(key)) << key;
+  }
+  EXPECT_EQ(v["elements"], 10);
+  // The replay differs from the reduced model by the modal truncation only.
+  EXPECT_LT(v["relative_difference"].get<double>(), 0.05);
+  // drive.csv is the optimum's nodes and reads back through simulate --drive to the same Omega.
+  const auto replay = RunRfekit("simulate '" + kShortLift + "' --drive '" + (out / "drive.csv").string() +
+                                "' --quiet --out '" + (out / "replay").string() + "'");
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
+  const auto rs = ReadJson(out / "replay" / "summary.json");
+  EXPECT_NEAR(rs["objective"].get<double>(), s["objective_optimal"].get<double>(), 1e-12);
+  fs::remove_all(out);
+}
+
+TEST(Study, AccelerationVariantStopsTheDrumExactly) {
+  const auto params = LoadOnshoreModel(kShortLift);
+  crane::OnshoreCraneOptions options;
+  options.form = crane::BoomForm::kRigid;
+  options.variant = crane::DriveVariant::kAcceleration;
+  const crane::OnshoreCrane crane(params, options);
+  const OnshoreDriveProblem problem(crane, OnshoreProblemOptions{});
+  // One decision fewer than nodes: the drum stop (19) eliminates the steady value.
+  EXPECT_EQ(problem.Problem().NumVariables(), problem.Layout().DecisionSize() - 1);
+  // Any optimiser point expands to a drive whose integral over the lift is zero.
+  Eigen::VectorXd x = problem.InitialPoint();
+  x.setLinSpaced(x.size(), 0.3, -0.4);
+  const Eigen::VectorXd decision = problem.FullDecision(x);
+  const optim::DriveFunction f = problem.DriveOf(decision);
+  EXPECT_NEAR(f.Integral(params.lift.t_B), 0.0, 1e-12);
+  StudyRun run = SimulateDecision(problem, crane, decision, {}, "test", "rigid");
+  ASSERT_TRUE(run.result.ok) << run.result.integration.message;
+  // RK4 integrates the piecewise-linear alpha'' exactly where steps align with the nodes.
+  EXPECT_NEAR(run.result.final_rope_speed, 0.0, 1e-9);
+}
+
+TEST(Study, OptionsAreValidated) {
+  StudyOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.method = "simplex";
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("hooke-jeeves"), std::string::npos) << error;
+  o = StudyOptions{};
+  o.boom = crane::BoomForm::kFull;
+  EXPECT_FALSE(o.IsValid(&error));
+  const auto r = RunRfekit("optimize --boom rigid --modes 3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("contradicts"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace rfekit::tools
