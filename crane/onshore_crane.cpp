@@ -6,12 +6,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "crane/onshore_forces.h"
 #include "crane/onshore_impl.h"
-#include "crane/planar_boom.h"
 #include "modal/modal_analysis.h"
+#include "rfe/planar_chain.h"
 #include "rfe/rfe_model.h"
 
 namespace rfekit::crane {
@@ -198,22 +199,28 @@ OnshoreCrane::OnshoreCrane(const OnshoreCraneParams& params, const OnshoreCraneO
   VectorXd z;
   VectorXd scale;
   if (options.form == BoomForm::kFull) {
-    I.boom = std::make_unique<PlanarBoom>(I.model);
-    PlanarBoom::Workspace ws(n);
-    const VectorXd zeros = VectorXd::Zero(n);
+    // Chain coordinates [phi0, phi_1..phi_n] at rest; the residual is the chain's bias
+    // b(q, 0) = -(generalised forces of gravity, sde springs and the luffing force at the tip).
+    rfe::PlanarChainWorkspace ws(I.model);
+    const VectorXd zeros = VectorXd::Zero(n + 1);
+    const Vector2d gravity(0.0, -g);
+    VectorXd q(n + 1);
+    q[0] = phi0;
     z = VectorXd::Zero(n + 1);
     z[0] = S_L_rigid;
     scale = VectorXd::Constant(n + 1, 1e-3);  // rad, typical sde rotation
     scale[0] = S_L_rigid;
     const auto residual = [&](const VectorXd& zz, VectorXd* r) {
-      Vector2d tip, v;
-      I.boom->Kinematics(phi0, 0.0, zz.data() + 1, zeros.data(), &ws, &tip, &v);
-      I.boom->StaticForces(zz.data() + 1, zz[0] * luffing_direction(tip), g, ws, r->data());
+      q.tail(n) = zz.tail(n);
+      rfe::ChainKinematics(I.model, Vector2d::Zero(), q, zeros, ws);
+      const rfe::PointForce luffing{L, zz[0] * luffing_direction(ws.joint[n + 1])};
+      rfe::ChainBiasForces(I.model, ws, q, zeros, gravity, {&luffing, 1}, *r);
     };
     I.equilibrium.newton_iterations = SolveNewton(residual, scale, &z, &I.equilibrium.residual);
     q_boom = z.tail(n);
-    Vector2d v;
-    I.boom->Kinematics(phi0, 0.0, q_boom.data(), zeros.data(), &ws, &r_T, &v);
+    q.tail(n) = q_boom;
+    rfe::ChainKinematics(I.model, Vector2d::Zero(), q, zeros, ws);
+    r_T = ws.joint[n + 1];
   } else {
     const modal::ModalBasis& b = I.basis;
     z = VectorXd::Zero(m + 1);
@@ -269,8 +276,12 @@ OnshoreCrane::OnshoreCrane(const OnshoreCraneParams& params, const OnshoreCraneO
   I.x0.segment(4, q_boom.size()) = q_boom;
   I.x0[nq + 3] = y_d_dot;
 
-  if (options.form == BoomForm::kFull) {
-    I.omega_max = I.boom->HighestFrequency();
+  if (options.form == BoomForm::kFull && n > 0) {
+    // Highest frequency of the clamped chain, K v = w^2 M v of the RFE model (dense, once): it
+    // bounds the explicit step (RK4: omega dt < 2.78).
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+        I.model.StiffnessMatrix(), I.model.MassMatrix(), Eigen::EigenvaluesOnly);
+    I.omega_max = std::sqrt(eig.eigenvalues().maxCoeff());
   } else if (m > 0) {
     I.omega_max = I.basis.omega.maxCoeff();
   }

@@ -7,7 +7,6 @@
 
 #include "crane/onshore_crane.h"
 #include "crane/onshore_forces.h"
-#include "crane/planar_boom.h"
 #include "modal/modal_basis.h"
 #include "rfe/rfe_model.h"
 
@@ -17,9 +16,8 @@ struct OnshoreCrane::Impl {
   OnshoreCraneParams params;
   OnshoreCraneOptions options;
   internal::CraneConstants constants;
-  rfe::RfeModel model;                // the RFE boom (every form; kRigid uses J_O, S_1 only)
+  rfe::RfeModel model;                // the RFE boom (every form; kFull: the rfe planar chain)
   modal::ModalBasis basis;            // m = 0 for kRigid and kFull
-  std::unique_ptr<PlanarBoom> boom;   // kFull only
   InitialEquilibrium equilibrium;
   Eigen::VectorXd x0;
   int n_q = 4;

@@ -1,6 +1,8 @@
 // Right-hand sides of the onshore crane: the reduced form (rigid or floating-frame modal boom,
 // MODELS.md 3.2, templated on the number of modes so that m <= 6 runs on fixed-size Eigen types)
-// and the full form (RFE chain in joint coordinates, O(n) articulated-body recursion).
+// and the full form (the RFE chain of rfe/planar_chain.h in joint coordinates, O(n)
+// articulated-body recursion).
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -8,7 +10,7 @@
 
 #include "crane/onshore_forces.h"
 #include "crane/onshore_impl.h"
-#include "crane/planar_boom.h"
+#include "rfe/planar_chain.h"
 
 namespace rfekit::crane::internal {
 namespace {
@@ -178,14 +180,24 @@ class ReducedSystem final : public SystemBase<ReducedSystem<M>> {
   Mat C_;
 };
 
+// The full form: the boom is rfe's planar chain with q_chain = [phi, phi_1..phi_n] (the luffing
+// angle is theta_0 of rfe 0), foot pin at the origin O, the rope forces as one point force at the
+// tip x = L. The crane state keeps [phi, alpha, x_N, y_N, phi_1..phi_n] (then the rates), so the
+// chain coordinates are gathered into q_, v_ and the accelerations scattered back.
 class FullSystem final : public SystemBase<FullSystem> {
  public:
   FullSystem(const OnshoreCrane& crane, const Drive& drive)
       : SystemBase<FullSystem>(crane, drive),
         c_(crane.impl().constants),
-        boom_(crane.impl().boom.get()),
-        n_(boom_->Elements()),
-        ws_(n_) {}
+        model_(&crane.impl().model),
+        n_(model_->ElementCount()),
+        ws_(*model_),
+        q_(n_ + 1),
+        v_(n_ + 1),
+        qdd_(n_ + 1),
+        gravity_(0.0, -c_.g) {
+    tip_[0].x = model_->Length();
+  }
 
   int StateSize() const override { return 2 * (4 + n_); }
 
@@ -194,10 +206,13 @@ class FullSystem final : public SystemBase<FullSystem> {
   bool Evaluate(double t, Eigen::Ref<const VectorXd> x, double* xdot, CraneOutputs* out,
                 CraneEnergies* energies) {
     const int nq = 4 + n_;
-    const double* phi_k = x.data() + 4;
-    const double* phi_k_dot = x.data() + nq + 4;
-    Vector2d r_T, v_T;
-    boom_->Kinematics(x[0], x[nq], phi_k, phi_k_dot, &ws_, &r_T, &v_T);
+    q_[0] = x[0];
+    v_[0] = x[nq];
+    q_.tail(n_) = x.segment(4, n_);
+    v_.tail(n_) = x.segment(nq + 4, n_);
+    rfe::ChainKinematics(*model_, Vector2d::Zero(), q_, v_, ws_);
+    const Vector2d r_T = ws_.joint[n_ + 1];  // = ChainPointPosition(x = L)
+    const Vector2d v_T = ws_.joint_velocity[n_ + 1];
     CraneForces f;
     if (!ComputeForces(c_, t, r_T, v_T, x[1], x[nq + 1], Vector2d(x[2], x[3]),
                        Vector2d(x[nq + 2], x[nq + 3]), &f)) {
@@ -211,24 +226,35 @@ class FullSystem final : public SystemBase<FullSystem> {
       out->tip_deflection = -std::sin(x[0]) * r_T.x() + std::cos(x[0]) * r_T.y();
     }
     if (energies != nullptr) {
-      energies->kinetic = boom_->KineticEnergy(ws_);
-      energies->gravity = boom_->GravityEnergy(c_.g, ws_);
-      energies->boom_elastic = boom_->ElasticEnergy(phi_k);
+      // Elastic part alone: the chain's potential without gravity (1/2 sum c_k phi_k^2).
+      const double elastic =
+          rfe::ChainPotentialEnergy(*model_, ws_, Vector2d::Zero(), q_, Vector2d::Zero());
+      energies->kinetic = rfe::ChainKineticEnergy(*model_, ws_, q_, v_);
+      energies->gravity =
+          rfe::ChainPotentialEnergy(*model_, ws_, Vector2d::Zero(), q_, gravity_) - elastic;
+      energies->boom_elastic = elastic;
       AddCommonEnergies(c_, x, nq, f, energies);
     }
     if (xdot == nullptr) return true;
+    tip_[0].force = f.F_tip;
+    rfe::ChainForwardDynamics(*model_, ws_, q_, v_, gravity_, tip_, no_torque_, qdd_);
     Eigen::Map<VectorXd>(xdot, nq) = x.segment(nq, nq);
-    boom_->ForwardDynamics(phi_k, phi_k_dot, f.F_tip, c_.g, &ws_, xdot + nq, xdot + nq + 4);
+    xdot[nq] = qdd_[0];
     xdot[nq + 1] = alpha_ddot;
     xdot[nq + 2] = f.F_load.x() / c_.m_N;
     xdot[nq + 3] = f.F_load.y() / c_.m_N - c_.g;
+    Eigen::Map<VectorXd>(xdot + nq + 4, n_) = qdd_.tail(n_);
     return true;
   }
 
   CraneConstants c_;
-  const PlanarBoom* boom_;
+  const rfe::RfeModel* model_;
   int n_;
-  PlanarBoom::Workspace ws_;
+  rfe::PlanarChainWorkspace ws_;
+  VectorXd q_, v_, qdd_;                  // rad, rad/s, rad/s^2: chain coordinates (n + 1)
+  VectorXd no_torque_;                    // empty: no joint torques beyond the sdes'
+  Vector2d gravity_;                      // m/s^2, (0, -g)
+  std::array<rfe::PointForce, 1> tip_;   // N, the rope forces on the tip
 };
 
 }  // namespace
