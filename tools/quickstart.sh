@@ -54,10 +54,10 @@ fi
 
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake --preset release
-cmake --build --preset release -j "$jobs"
-
 if [ "$mode" = "test" ]; then
+  cmake --build --preset release -j "$jobs"
   ctest --preset release -j "$jobs"
 else
+  cmake --build --preset release -j "$jobs" --target rfekit
   ./build/release/tools/rfekit optimize --out out/optimize
 fi
