@@ -1,5 +1,6 @@
 // Verification of the onshore crane by energy balance, an independently written rigid-boom
 // model, reduced vs full forms, and step-size convergence (MODELS.md 3.2, 4.2, 6).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,7 +40,7 @@ class WorkAugmented final : public rfe::OdeSystem {
 };
 
 // With every damper off: E(t) - E(0) = W_drive + W_deck + W_stiffness over a lift that includes
-// the lift-off (and the contact bouncing of the undamped deck).
+// the lift-off (and the contact bouncing of the undamped deck), checked at every step.
 void CheckEnergyBalance(const OnshoreCraneOptions& o, double dt, double t_end) {
   OnshoreCraneParams p = testing::Undamped(OnshoreCraneParams());
   p.deck.heave_phase = 0.0;  // deck moving up at 0.8 m/s at t_A: slack rope, snatch, lift-off
@@ -52,22 +53,31 @@ void CheckEnergyBalance(const OnshoreCraneOptions& o, double dt, double t_end) {
   VectorXd x = VectorXd::Zero(n + 3);
   x.head(n) = crane.InitialState();
   const double E0 = system->Energies(0.0, x.head(n)).Total();
-  struct LiftOff final : rfe::IntegrationObserver {
+  struct Balance final : rfe::IntegrationObserver {
     OnshoreSystem* s;
     int n;
+    double E0;
     bool lifted = false;
     bool valid = true;
+    double max_imbalance = 0.0;  // J, max |E(t) - E(0) - W(t)| over the steps
+    double min_elastic = 1e300, max_elastic = 0.0;  // J, boom elastic energy range
     bool OnStep(double t, Eigen::Ref<const VectorXd> x, std::int64_t,
                 const rfe::DenseOutput*) override {
       CraneOutputs out;
       s->Outputs(t, x.head(n), &out);
       lifted = lifted || out.contact_force == 0.0;
       valid = valid && out.rope_force >= 0.0 && out.contact_force >= 0.0;
+      const CraneEnergies e = s->Energies(t, x.head(n));
+      max_imbalance =
+          std::max(max_imbalance, std::abs(e.Total() - E0 - (x[n] + x[n + 1] + x[n + 2])));
+      min_elastic = std::min(min_elastic, e.boom_elastic);
+      max_elastic = std::max(max_elastic, e.boom_elastic);
       return true;
     }
   } observer;
   observer.s = system.get();
   observer.n = n;
+  observer.E0 = E0;
   rfe::Rk4Integrator rk4(rfe::Rk4Options{.step = dt});
   ASSERT_TRUE(rk4.Integrate(augmented, 0.0, t_end, x, &observer).IsUsable());
   EXPECT_TRUE(observer.lifted);
@@ -80,7 +90,13 @@ void CheckEnergyBalance(const OnshoreCraneOptions& o, double dt, double t_end) {
   EXPECT_NEAR(E1 - E0, work, kBalance * std::abs(x[n]))
       << ToString(o.form) << " " << ToString(o.variant) << ": W_drive = " << x[n]
       << ", W_deck = " << x[n + 1] << ", W_stiffness = " << x[n + 2];
+  EXPECT_LT(observer.max_imbalance, kBalance * std::abs(x[n]))
+      << ToString(o.form) << " " << ToString(o.variant) << ": largest imbalance during the lift";
   EXPECT_GT(std::abs(x[n]), 1e5);  // the drive did real work
+  if (o.form != BoomForm::kRigid) {
+    // The boom's elastic energy takes part: it changes by more than the tolerance itself.
+    EXPECT_GT(observer.max_elastic - observer.min_elastic, 10.0 * kBalance * std::abs(x[n]));
+  }
 }
 
 TEST(OnshoreVerification, EnergyBalanceRigid) {
@@ -91,6 +107,15 @@ TEST(OnshoreVerification, EnergyBalanceRigid) {
 
 TEST(OnshoreVerification, EnergyBalanceModal) {
   CheckEnergyBalance({.form = BoomForm::kModal, .modes = 3}, 1e-4, 9.0);
+}
+
+// The full RFE form (rfe's planar chain: exact kinematics, sde springs, gravity on every rfe)
+// through the snatch and the lift-off; the undamped 20-element chain's highest frequency is
+// 7.4e3 rad/s, so h omega_max = 0.74 at 0.1 ms (RK4's balance error there: 2e-9 of W_drive).
+TEST(OnshoreVerification, EnergyBalanceFull) {
+  CheckEnergyBalance({.form = BoomForm::kFull, .elements = 20}, 1e-4, 9.0);
+  CheckEnergyBalance(
+      {.form = BoomForm::kFull, .variant = DriveVariant::kAcceleration, .elements = 8}, 1e-4, 9.0);
 }
 
 // ---------------------------------------------------------------------------------------------
