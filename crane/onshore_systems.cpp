@@ -237,7 +237,10 @@ class FullSystem final : public SystemBase<FullSystem> {
     }
     if (xdot == nullptr) return true;
     tip_[0].force = f.F_tip;
-    rfe::ChainForwardDynamics(*model_, ws_, q_, v_, gravity_, tip_, no_torque_, qdd_);
+    // ws_ holds the angles of q_ (from ChainKinematics, or the energy functions on the same q_):
+    // the articulated-body pass reuses their cos and sin.
+    rfe::ChainForwardDynamicsAfterKinematics(*model_, ws_, q_, v_, gravity_, tip_, no_torque_,
+                                             qdd_);
     Eigen::Map<VectorXd>(xdot, nq) = x.segment(nq, nq);
     xdot[nq] = qdd_[0];
     xdot[nq + 1] = alpha_ddot;

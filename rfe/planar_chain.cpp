@@ -41,6 +41,8 @@ void Kinematics(const RfeModel& model, const Eigen::Vector2d& base,
     ws.theta[i] = theta;
     ws.omega[i] = omega;
     const Eigen::Vector2d e = E(theta);
+    ws.cos_theta[i] = e.x();
+    ws.sin_theta[i] = e.y();
     const Eigen::Vector2d ep(-e.y(), e.x());
     const RigidElement& r = rfes[i];
     ws.centroid[i] = ws.joint[i] + r.centroid * e;
@@ -83,6 +85,8 @@ PlanarChainWorkspace::PlanarChainWorkspace(const RfeModel& model)
       joint_velocity(bodies + 1),
       centroid(bodies),
       centroid_velocity(bodies),
+      cos_theta(bodies),
+      sin_theta(bodies),
       ext_force(bodies),
       ext_moment(bodies),
       cos_q(bodies),
@@ -138,12 +142,17 @@ void ChainPointJacobian(const RfeModel& model, const PlanarChainWorkspace& ws, d
   }
 }
 
-void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
-                          const Eigen::Ref<const Eigen::VectorXd>& q,
-                          const Eigen::Ref<const Eigen::VectorXd>& v,
-                          const Eigen::Vector2d& gravity, std::span<const PointForce> forces,
-                          const Eigen::Ref<const Eigen::VectorXd>& tau,
-                          Eigen::Ref<Eigen::VectorXd> qdd) {
+namespace {
+
+// The articulated-body passes of ChainForwardDynamics; kAfterKinematics: the cos and sin of the
+// absolute angles come from a preceding ChainKinematics of the same q (ws.cos_theta, sin_theta).
+// A template parameter, so that neither variant pays for the other's branch in its loops.
+template <bool kAfterKinematics>
+void ForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
+                     const Eigen::Ref<const Eigen::VectorXd>& q,
+                     const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Vector2d& gravity,
+                     std::span<const PointForce> forces,
+                     const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd) {
   const int nb = ws.bodies;
   CheckSize("q", q.size(), nb);
   CheckSize("v", v.size(), nb);
@@ -159,12 +168,24 @@ void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
   double theta = 0.0;
   Eigen::Vector3d vp = Eigen::Vector3d::Zero();
   for (int i = 0; i < nb; ++i) {
-    const double c = std::cos(q[i]);
-    const double s = std::sin(q[i]);
+    double c, s;
+    if constexpr (kAfterKinematics) {
+      // q_i = theta_i - theta_{i-1} (theta_{-1} = 0): cos(a - b), sin(a - b) by the difference
+      // formulas.
+      const double ct = ws.cos_theta[i];
+      const double st = ws.sin_theta[i];
+      const double cp = i == 0 ? 1.0 : ws.cos_theta[i - 1];
+      const double sp = i == 0 ? 0.0 : ws.sin_theta[i - 1];
+      c = ct * cp + st * sp;
+      s = st * cp - ct * sp;
+    } else {
+      c = std::cos(q[i]);
+      s = std::sin(q[i]);
+      theta += q[i];
+      ws.theta[i] = theta;
+    }
     ws.cos_q[i] = c;
     ws.sin_q[i] = s;
-    theta += q[i];
-    ws.theta[i] = theta;
     const double lp = i == 0 ? 0.0 : rfes[i - 1].length;
     const double px = vp[1];
     const double py = vp[2] + vp[0] * lp;
@@ -194,8 +215,8 @@ void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
   for (const PointForce& f : forces) {
     const int i = model.RfeIndexAt(f.x);
     const double sx = f.x - rfes[i].x_begin;
-    const double ct = std::cos(ws.theta[i]);
-    const double st = std::sin(ws.theta[i]);
+    const double ct = kAfterKinematics ? ws.cos_theta[i] : std::cos(ws.theta[i]);
+    const double st = kAfterKinematics ? ws.sin_theta[i] : std::sin(ws.theta[i]);
     const Eigen::Vector2d local(ct * f.force.x() + st * f.force.y(),
                                 -st * f.force.x() + ct * f.force.y());
     ws.bias_force[i] -= Eigen::Vector3d(sx * local.y(), local.x(), local.y());
@@ -258,6 +279,27 @@ void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
     ws.acc[i] = ai;
     ap = ai;
   }
+}
+
+}  // namespace
+
+void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
+                          const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const Eigen::Ref<const Eigen::VectorXd>& v,
+                          const Eigen::Vector2d& gravity, std::span<const PointForce> forces,
+                          const Eigen::Ref<const Eigen::VectorXd>& tau,
+                          Eigen::Ref<Eigen::VectorXd> qdd) {
+  ForwardDynamics<false>(model, ws, q, v, gravity, forces, tau, qdd);
+}
+
+void ChainForwardDynamicsAfterKinematics(const RfeModel& model, PlanarChainWorkspace& ws,
+                                         const Eigen::Ref<const Eigen::VectorXd>& q,
+                                         const Eigen::Ref<const Eigen::VectorXd>& v,
+                                         const Eigen::Vector2d& gravity,
+                                         std::span<const PointForce> forces,
+                                         const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                         Eigen::Ref<Eigen::VectorXd> qdd) {
+  ForwardDynamics<true>(model, ws, q, v, gravity, forces, tau, qdd);
 }
 
 void ChainMassMatrix(const RfeModel& model, PlanarChainWorkspace& ws,

@@ -45,6 +45,9 @@ struct PlanarChainWorkspace {
   std::vector<Eigen::Vector2d> joint_velocity;   // m/s (n+2)
   std::vector<Eigen::Vector2d> centroid;         // m (n+1)
   std::vector<Eigen::Vector2d> centroid_velocity;  // m/s (n+1)
+  // - (n+1), cos and sin of theta, with the positions (ChainKinematics and the algorithms that
+  // compute positions; not ChainForwardDynamics, which works in body frames).
+  std::vector<double> cos_theta, sin_theta;
 
   // Applied point forces gathered per body: resultant (N, world) and its moment about the
   // body's joint (N m).
@@ -91,6 +94,19 @@ void ChainForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
                           const Eigen::Vector2d& gravity, std::span<const PointForce> forces,
                           const Eigen::Ref<const Eigen::VectorXd>& tau,
                           Eigen::Ref<Eigen::VectorXd> qdd);
+
+// The same qdd as ChainForwardDynamics, reusing the angles of a preceding
+// ChainKinematics(model, base, q, v, ws) with the same q (any base): no trigonometric function is
+// evaluated again (the joint angles' cos and sin follow from those of the absolute angles by the
+// difference formulas). For a right-hand side that needs the chain's points before its forces.
+// The caller guarantees that ws holds that kinematics; nothing else in ws is needed.
+void ChainForwardDynamicsAfterKinematics(const RfeModel& model, PlanarChainWorkspace& ws,
+                                         const Eigen::Ref<const Eigen::VectorXd>& q,
+                                         const Eigen::Ref<const Eigen::VectorXd>& v,
+                                         const Eigen::Vector2d& gravity,
+                                         std::span<const PointForce> forces,
+                                         const Eigen::Ref<const Eigen::VectorXd>& tau,
+                                         Eigen::Ref<Eigen::VectorXd> qdd);
 
 // Joint-space mass matrix H(q) ((n+1) x (n+1), kg m^2) by composite rigid bodies, O(n^2):
 // H_jk = J_k + (r_k - r_j) . S_k (k = max(j, k)), J_k, S_k the inertia and first moment of the

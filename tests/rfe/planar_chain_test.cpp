@@ -67,6 +67,37 @@ TEST(PlanarChain, ForwardDynamicsSolvesMassMatrixAgainstBias) {
   }
 }
 
+// The variant that reuses ChainKinematics' angles: same accelerations (against the dense solve,
+// and against ChainForwardDynamics), whatever the base of the kinematics.
+TEST(PlanarChain, ForwardDynamicsAfterKinematicsSolvesMassMatrixAgainstBias) {
+  const RfeModel model = RfeModel::Build(Boom(12, true));
+  PlanarChainWorkspace ws(model);
+  const int nb = ws.bodies;
+  std::mt19937 rng(11);
+  const Eigen::Vector2d g(0.3, -9.81);
+  const std::vector<PointForce> forces = {{30.0, {-2e4, 3e4}}, {model.Sdes()[7].x, {5e3, -1e3}},
+                                          {0.0, {1e4, 1e4}}, {11.1, {0.0, -2e3}}};
+  for (int trial = 0; trial < 10; ++trial) {
+    const State s = RandomState(nb, rng);
+    const Eigen::VectorXd tau = Eigen::VectorXd::Random(nb) * 1e4;
+    Eigen::VectorXd qdd(nb), qdd_plain(nb), b(nb);
+    Eigen::MatrixXd h(nb, nb);
+    ChainMassMatrix(model, ws, s.q, h);
+    ChainBiasForces(model, ws, s.q, s.v, g, forces, b);
+    const Eigen::VectorXd expected = h.llt().solve(tau - b);
+    ChainKinematics(model, Eigen::Vector2d(-4.0, 2.5 * trial), s.q, s.v, ws);
+    ChainForwardDynamicsAfterKinematics(model, ws, s.q, s.v, g, forces, tau, qdd);
+    EXPECT_LT((qdd - expected).norm(), kRoundOff * expected.norm()) << trial;
+    ChainForwardDynamics(model, ws, s.q, s.v, g, forces, tau, qdd_plain);
+    EXPECT_LT((qdd - qdd_plain).norm(), kRoundOff * expected.norm()) << trial;
+    // Without extra torques (empty tau): the sde torques and the forces alone.
+    const Eigen::VectorXd expected_free = h.llt().solve(-b);
+    ChainKinematics(model, Eigen::Vector2d::Zero(), s.q, s.v, ws);
+    ChainForwardDynamicsAfterKinematics(model, ws, s.q, s.v, g, forces, Eigen::VectorXd(), qdd);
+    EXPECT_LT((qdd - expected_free).norm(), kRoundOff * expected_free.norm()) << trial;
+  }
+}
+
 TEST(PlanarChain, MassMatrixIsTheHessianOfTheKineticEnergy) {
   // T = 1/2 v^T H v is quadratic in v: the central second difference is exact up to round-off.
   const RfeModel model = RfeModel::Build(Boom(8, false));
@@ -262,6 +293,10 @@ TEST(PlanarChain, SizesAreChecked) {
   EXPECT_THROW(ChainForwardDynamics(model, ws, Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5),
                                     Eigen::Vector2d(0, -9.81), {&outside, 1}, Eigen::VectorXd(),
                                     qdd),
+               std::invalid_argument);
+  EXPECT_THROW(ChainForwardDynamicsAfterKinematics(model, ws, q, Eigen::VectorXd::Zero(5),
+                                                   Eigen::Vector2d(0, -9.81), {},
+                                                   Eigen::VectorXd(), qdd),
                std::invalid_argument);
 }
 
