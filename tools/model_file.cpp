@@ -55,6 +55,12 @@ constexpr double kMinDrumTipDistanceRatio = 1e-3;
 
 constexpr double kDegree = std::numbers::pi / 180.0;  // rad per degree
 
+// Upper bounds of the counts that size the model. Elements: the CLI's --elements range (a full
+// RFE model of 1e5 sdes already needs minutes per lift; 2e9 made `rfekit modes` hang). Lift
+// sub-intervals: n1 + n2 + 1 decision values must not overflow an int (n1 = 2^31 - 1 did).
+constexpr int kMaxElements = 100000;
+constexpr int kMaxSubintervals = 10000;
+
 double DegreesToRadians(double degrees) {
   // Same operation order as the struct defaults (60.0 * pi / 180.0), so 60 and 90 degrees give
   // bit-identical radians.
@@ -62,6 +68,32 @@ double DegreesToRadians(double degrees) {
 }
 
 using Position = toml::source_position;
+
+// Messages are one line (tools/input_error.h): control characters quoted from the file (a key
+// "a\nb", a string value, toml++ describing the character it saw) are written as escapes.
+// Found by the model-file fuzzer (tests/fuzz/regressions/model_file/).
+std::string Printable(std::string text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xf];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
 
 // Derived quantities (tip height, moment arm, ...) in messages: 6 significant digits.
 std::string Short(double value) { return FormatNumber(value, 6); }
@@ -159,7 +191,8 @@ class Context {
   [[noreturn]] void Fail(Position p, std::string key, std::string expected, std::string found,
                          std::string hint = {}) const {
     throw InputError(source_, static_cast<int>(p.line), static_cast<int>(p.column),
-                     std::move(key), std::move(expected), std::move(found), std::move(hint));
+                     Printable(std::move(key)), Printable(std::move(expected)),
+                     Printable(std::move(found)), Printable(std::move(hint)));
   }
 
   void Record(const std::string& path, Position p, bool present) {
@@ -258,7 +291,10 @@ class TableView {
     return *v;
   }
 
-  std::optional<int> OptionalInteger(std::string_view key, int min, std::string_view what) const {
+  // `max` bounds counts that size the model (elements, sub-intervals): a value above it would
+  // overflow sums or make the run hang instead of failing (issue 7, found by review/fuzzing).
+  std::optional<int> OptionalInteger(std::string_view key, int min, std::string_view what,
+                                     int max = std::numeric_limits<int>::max()) const {
     const toml::node* node = Node(key);
     if (node == nullptr) return std::nullopt;
     const std::string expected = "an integer >= " + std::to_string(min) + " (" +
@@ -276,13 +312,18 @@ class TableView {
     const auto* i = node->as_integer();
     if (i == nullptr) context_.Fail(Valid(node->source().begin), Path(key), expected, Describe(*node));
     const std::int64_t v = i->get();
-    if (v < min || v > std::numeric_limits<int>::max()) {
-      context_.Fail(Valid(node->source().begin), Path(key), expected, std::to_string(v));
+    if (v < min) context_.Fail(Valid(node->source().begin), Path(key), expected, std::to_string(v));
+    if (v > max) {
+      context_.Fail(Valid(node->source().begin), Path(key),
+                    "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "] (" +
+                        std::string(what) + ")",
+                    std::to_string(v));
     }
     return static_cast<int>(v);
   }
-  int Integer(std::string_view key, int fallback, int min, std::string_view what) const {
-    return OptionalInteger(key, min, what).value_or(fallback);
+  int Integer(std::string_view key, int fallback, int min, std::string_view what,
+              int max = std::numeric_limits<int>::max()) const {
+    return OptionalInteger(key, min, what, max).value_or(fallback);
   }
 
   bool Boolean(std::string_view key, bool fallback) const {
@@ -429,7 +470,7 @@ toml::table Parse(std::string_view text, const std::string& source) {
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     throw InputError::Syntax(source, static_cast<int>(b.line), static_cast<int>(b.column),
-                             "invalid TOML: " + std::string(e.description()));
+                             "invalid TOML: " + Printable(std::string(e.description())));
   }
 }
 
@@ -473,12 +514,24 @@ rfe::BeamSpec ReadBoom(const TableView& boom) {
     section.GJ = s.OptionalReal("GJ", Positive("N m^2"));
     section.EA = s.OptionalReal("EA", Positive("N"));
     section.mass_per_length = s.RequiredReal("mass_per_length", NonNegative("kg/m"));
-    section.elements = s.Integer("elements", 0, 1, "segments of this section");
+    section.elements = s.Integer("elements", 0, 1, "segments of this section", kMaxElements);
     spec.sections.push_back(section);
+  }
+  {
+    std::int64_t explicit_total = 0;  // at most size * kMaxElements: no overflow in 64 bits
+    for (const auto& section : spec.sections) explicit_total += section.elements;
+    if (explicit_total > kMaxElements) {
+      const std::size_t last = spec.sections.size() - 1;
+      boom.Element(*sections, "section", last, kSectionKeys)
+          .FailAt("elements",
+                  "segments of all sections summing to at most " + std::to_string(kMaxElements),
+                  "a sum of " + std::to_string(explicit_total));
+    }
   }
 
   const int n_sections = static_cast<int>(spec.sections.size());
-  spec.elements = boom.Integer("elements", spec.elements, 1, "segments over the whole boom");
+  spec.elements =
+      boom.Integer("elements", spec.elements, 1, "segments over the whole boom", kMaxElements);
   if (spec.elements < n_sections) {
     boom.FailAt("elements",
                 "an integer >= the number of sections, " + std::to_string(n_sections) +
@@ -623,8 +676,8 @@ crane::OnshoreCraneParams ReadOnshore(Context& context, const toml::table& root)
       }
     }
   }
-  p.lift.n1 = lift.Integer("n1", p.lift.n1, 1, "start-up sub-intervals");
-  p.lift.n2 = lift.Integer("n2", p.lift.n2, 1, "braking sub-intervals");
+  p.lift.n1 = lift.Integer("n1", p.lift.n1, 1, "start-up sub-intervals", kMaxSubintervals);
+  p.lift.n2 = lift.Integer("n2", p.lift.n2, 1, "braking sub-intervals", kMaxSubintervals);
   p.lift.y_min = lift.Real("y_min", p.lift.y_min, AnyNumber("m"));
   p.lift.rope_speed_tolerance =
       lift.Real("rope_speed_tolerance", p.lift.rope_speed_tolerance, Positive("m/s"));

@@ -1,0 +1,351 @@
+// Bad input at the command line (issue 7, DESIGN.md 7): every file under tests/data/bad/ and every
+// bad option is run through the rfekit binary; each must exit with code 2, print one message
+// (plus at most a hint line) naming the file:line:column (or the option), the key, what was
+// expected and what was found, and write nothing to the output folder.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/run_command.h"
+#include "tools/drive_csv.h"
+#include "tools/input_error.h"
+#include "tools/model_file.h"
+
+namespace rfekit::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using rfekit::testing::CommandResult;
+
+const fs::path kBadDir = fs::path(RFEKIT_TEST_DATA_DIR) / "bad";
+const fs::path kFuzzRegressionDir = fs::path(RFEKIT_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
+
+// Bad input is rejected while reading it, long before any simulation: a run that takes longer
+// than this has not rejected it (the elements_too_many case used to hang).
+constexpr int kTimeoutSeconds = 60;
+
+fs::path FreshOutDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("rfekit_bad_input_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+CommandResult RunWithTimeout(const std::string& args) {
+  return rfekit::testing::RunShell("timeout " + std::to_string(kTimeoutSeconds) + " '" +
+                                   RFEKIT_BINARY + "' " + args);
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    lines.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return lines;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files: `position` is "LINE:COL" of the offending text, `key` the key path (empty for CSV and
+// syntax errors), `expected` and `found` fragments of the two halves of the message.
+
+struct BadFile {
+  const char* file;
+  const char* position;
+  const char* key;
+  const char* expected;
+  const char* found;
+};
+
+const BadFile kBadFiles[] = {
+    // Model files: types, ranges with units, required keys, syntax.
+    {"syntax_error.toml", "3:8", "", "invalid TOML", "could not determine value type"},
+    {"duplicate_key.toml", "3:8", "", "invalid TOML", "cannot redefine existing floating-point 'mass'"},
+    {"unknown_key_with_hint.toml", "6:1", "boom.section[0].mass_per_lenght",
+     "a known key of [[boom.section]]", "an unknown key"},
+    {"unknown_table.toml", "2:2", "hoist_ropes", "a known top-level table", "an unknown key"},
+    {"missing_section_ei.toml", "3:1", "boom.section[0].EI", "a positive number (N m^2)",
+     "nothing: the key is required"},
+    {"nan_load_mass.toml", "2:8", "load.mass", "a positive number (kg)", "nan (not a finite number)"},
+    {"negative_load_mass.toml", "2:8", "load.mass", "a positive number (kg)", "-10000.0"},
+    {"negative_gravity.toml", "2:11", "crane.gravity", "a positive number (m/s^2)", "-9.81"},
+    {"zero_rope_ea.toml", "2:6", "hoist_rope.EA", "a positive number (N)", "0.0"},
+    {"string_for_number.toml", "2:6", "hoist_rope.EA", "a positive number (N)",
+     "\"3.9e7\" (a string)"},
+    {"float_elements.toml", "2:12", "boom.elements", "an integer >= 1", "60.0 (a floating-point number)"},
+    {"phi0_above_90.toml", "2:8", "crane.phi0", "a number in (0, 90) (degrees)", "95.0"},
+    {"damping_ratio_one.toml", "2:17", "boom.damping_ratio", "a number in [0, 1) (dimensionless)",
+     "1.0"},
+    {"both_dampings.toml", "3:20", "boom.sde_damping_time",
+     "at most one of damping_ratio and sde_damping_time", "both"},
+    {"anchor_one_value.toml", "2:10", "luffing_rope.anchor", "a point [x, y] of two finite numbers (m)",
+     "an array of 1 value"},
+    {"interpolation_typo.toml", "2:17", "drive.torque.interpolation", "one of \"linear\", \"spline\"",
+     "\"splin\""},
+    {"phase_times_unordered.toml", "4:7", "lift.t_H", "phase times t_A < t_R < t_H < t_B (s)",
+     "t_R = 3 s, t_H = 2 s"},
+    {"wrong_initial_length.toml", "2:11", "drive.torque.initial",
+     "n1 + n2 + 1 = 8 nodal values (units of m_N g r_b)", "7 values"},
+    {"torque_initial_out_of_bounds.toml", "2:34", "drive.torque.initial[4]",
+     "a value in [min, max] = [0, 1.8] (units of m_N g r_b)", "2.5"},
+    {"dt_longer_than_lift.toml", "2:6", "integration.dt", "a number in (0, 9] (s)", "10.0"},
+    {"output_dt_below_dt.toml", "3:13", "integration.output_dt", "a number >= 0.002 (s)", "0.001"},
+    {"trapezoid_too_steep.toml", "3:14", "drive.acceleration.rope_speed",
+     "trapezoid drum accelerations", "rope_speed = 5 m/s giving 4.16667 and -4.16667 rad/s^2"},
+    // Model files: counts that size the model.
+    {"elements_too_many.toml", "3:12", "boom.elements", "an integer in [1, 100000]", "2000000000"},
+    {"section_elements_sum_too_large.toml", "11:12", "boom.section[1].elements",
+     "summing to at most 100000", "a sum of 120000"},
+    {"n1_too_large.toml", "3:6", "lift.n1", "an integer in [1, 10000]", "2147483647"},
+    // Model files: physically inconsistent combinations.
+    {"section_without_element.toml", "3:12", "boom.elements",
+     "an integer >= the number of sections, 2 (at least one segment per section)", "1"},
+    {"section_elements_zero.toml", "7:12", "boom.section[0].elements", "an integer >= 1", "0"},
+    {"point_mass_beyond_tip.toml", "7:12", "boom.point_mass[0].position", "a number in [0, 30] (m)",
+     "31.0"},
+    {"anchor_on_boom_line.toml", "2:10", "luffing_rope.anchor",
+     "a luffing-rope anchor above the boom line", "it lies on the boom line"},
+    {"anchor_below_boom_line.toml", "3:10", "luffing_rope.anchor",
+     "a luffing-rope anchor above the boom line", "it lies below the boom line"},
+    {"deck_above_tip.toml", "2:14", "deck.mean_level",
+     "below the boom tip height L sin(phi0) = 25.9808 m", "mean_level + heave_amplitude = 26 m"},
+    {"drum_at_tip.toml", "3:8", "winch.drum", "a drum away from the boom tip [15, 25.9808] m",
+     "m from the tip"},
+    {"y_min_above_tip.toml", "3:9", "lift.y_min",
+     "a target height below the boom tip height L sin(phi0) = 25.9808 m", "30 m"},
+    // Drive CSV files (run with the built-in model, lift [0, 9] s).
+    {"drive_empty.csv", "1:1", "", "a header 't,value' and at least 2 rows", "no header"},
+    {"drive_header_only.csv", "2:1", "", "at least 2 rows (t, value)", "0 rows"},
+    {"drive_one_row.csv", "2:1", "", "at least 2 rows (t, value)", "1 row"},
+    {"drive_missing_value_column.csv", "1:3", "", "exactly the columns 't' (s) and 'value'",
+     "column 'val'"},
+    {"drive_no_t_column.csv", "1:1", "", "exactly the columns 't' (s) and 'value'", "column 'time'"},
+    {"drive_duplicate_column.csv", "1:3", "", "exactly the columns 't' (s) and 'value'",
+     "column 't' twice"},
+    {"drive_three_cells.csv", "2:9", "", "2 cells (t, value) per row", "3 cells"},
+    {"drive_non_numeric.csv", "3:3", "", "a finite number in column value", "'abc'"},
+    {"drive_empty_cell.csv", "2:5", "", "a finite number in column value", "an empty cell"},
+    {"drive_nan.csv", "2:3", "", "a finite number in column value", "'nan' (not a finite number)"},
+    {"drive_inf.csv", "3:5", "", "a finite number in column value", "'inf' (not a finite number)"},
+    {"drive_time_not_increasing.csv", "4:1", "", "t strictly increasing, > 2 s", "found 2"},
+    {"drive_starts_late.csv", "2:1", "", "a first time t <= 0 s (the drive must cover the lift [0, 9] s)",
+     "t = 1 s"},
+    {"drive_ends_early.csv", "5:1", "", "a last time t >= 9 s (the drive must cover the lift [0, 9] s)",
+     "t = 5 s"},
+};
+
+bool IsCsv(const std::string& file) { return file.size() > 4 && file.ends_with(".csv"); }
+
+class BadInputFile : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadInputFile, ExitsTwoWithOneMessageNamingFileLineKeyExpectedAndFound) {
+  const BadFile& c = GetParam();
+  const fs::path path = kBadDir / c.file;
+  ASSERT_TRUE(fs::exists(path)) << path;
+  const fs::path out = FreshOutDir(fs::path(c.file).stem().string());
+  const std::string args = IsCsv(c.file)
+                               ? "simulate --quiet --drive '" + path.string() + "' --out '" + out.string() + "'"
+                               : "simulate '" + path.string() + "' --quiet --out '" + out.string() + "'";
+  const CommandResult r = RunWithTimeout(args);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+
+  const std::vector<std::string> lines = Lines(r.output);
+  ASSERT_FALSE(lines.empty());
+  // One message line (plus at most a hint line), beginning with the file and position.
+  EXPECT_LE(lines.size(), 2u) << r.output;
+  if (lines.size() == 2) {
+    EXPECT_EQ(lines[1].rfind("  hint: ", 0), 0u) << r.output;
+  }
+  const std::string& message = lines.front();
+  const std::string head = path.string() + ":" + c.position + ": error: ";
+  EXPECT_EQ(message.rfind(head, 0), 0u) << "message: " << message << "\nexpected start: " << head;
+  if (*c.key != '\0') {
+    EXPECT_THAT(message, HasSubstr(std::string("key '") + c.key + "': expected ")) << message;
+  } else if (IsCsv(c.file)) {
+    EXPECT_THAT(message, HasSubstr(": error: expected ")) << message;
+  }
+  EXPECT_THAT(message, HasSubstr(c.expected));
+  EXPECT_THAT(message, HasSubstr(c.found));
+  if (IsCsv(c.file) || *c.key != '\0') {  // "expected X, found Y" in that order
+    const std::size_t e = message.find(c.expected);
+    const std::size_t f = message.rfind(c.found);
+    EXPECT_LT(e, f) << message;
+  }
+  // Bad input writes nothing.
+  EXPECT_FALSE(fs::exists(out)) << out;
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInput, BadInputFile, ::testing::ValuesIn(kBadFiles),
+                         [](const auto& param_info) {
+                           std::string n = fs::path(param_info.param.file).stem().string();
+                           for (char& ch : n) ch = ch == '_' ? 'X' : ch;
+                           return n + (IsCsv(param_info.param.file) ? "Csv" : "Toml");
+                         });
+
+// Every file in tests/data/bad/ is in the table above (a new bad file cannot go untested), and
+// the collection is the issue's "at least 30".
+TEST(BadInput, EveryBadFileHasACase) {
+  std::set<std::string> listed;
+  for (const auto& c : kBadFiles) listed.insert(c.file);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(kBadDir)) {
+    ++files;
+    EXPECT_TRUE(listed.count(entry.path().filename().string()))
+        << entry.path() << " has no case in kBadFiles";
+  }
+  constexpr int kRequiredBadFiles = 30;  // issue 7
+  EXPECT_GE(files, kRequiredBadFiles);
+  EXPECT_EQ(static_cast<std::size_t>(files), listed.size());
+}
+
+// The same model file through `modes` (which reads only [boom]): the elements bound applies there
+// too, and the message is the same.
+TEST(BadInput, ModesRejectsTooManyElementsInsteadOfHanging) {
+  const fs::path path = kBadDir / "elements_too_many.toml";
+  const fs::path out = FreshOutDir("modes_elements");
+  const CommandResult r = RunWithTimeout("modes '" + path.string() + "' --quiet --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(path.string() + ":3:12: error: key 'boom.elements': expected an "
+                                                  "integer in [1, 100000]"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options: unknown, wrong type, out of range, missing, contradictory. The message names the
+// command and the option, and what was found.
+
+struct BadOption {
+  const char* name;
+  const char* args;
+  std::vector<const char*> fragments;
+};
+
+const BadOption kBadOptions[] = {
+    {"UnknownCommand", "simulat", {"unknown command 'simulat'"}},
+    {"UnknownOption", "simulate --time-step 0.001", {"rfekit simulate: error:", "time-step"}},
+    {"UnknownOptionOptimize", "optimize --thread-count 2", {"rfekit optimize: error:", "thread-count"}},
+    {"WrongTypeDouble", "simulate --dt abc", {"rfekit simulate: error:", "'abc'", "--dt"}},
+    {"WrongTypeInteger", "simulate --modes 3.5", {"'3.5'", "--modes"}},
+    {"IntegerOverflow", "optimize --threads 99999999999", {"'99999999999'", "--threads"}},
+    {"MissingArgument", "simulate --dt", {"--dt", "missing"}},
+    {"DtOutOfRange", "simulate --dt 5", {"--dt must be in [1e-07, 0.1], got 5"}},
+    {"DtNegative", "simulate --dt -0.001", {"--dt"}},
+    {"DtNaN", "simulate --dt nan", {"--dt"}},
+    {"ThreadsZero", "optimize --threads 0", {"--threads must be in [1, 1024], got 0"}},
+    {"StartsZero", "optimize --starts 0", {"--starts must be in [1, 10000], got 0"}},
+    {"MaxEvaluationsZero", "optimize --max-evaluations 0", {"--max-evaluations must be in [1"}},
+    {"ElementsZero", "simulate --elements 0", {"--elements must be in [1, 100000], got 0"}},
+    {"ModesElementsNegative", "modes --elements -3", {"--elements must be in", "got -3"}},
+    {"ModesZero", "modes --modes 0", {"--modes must be in [1, 20], got 0"}},
+    {"ModesMoreThanSdes", "simulate --modes 25", {"--modes 25 exceeds the 20 sdes of the boom"}},
+    {"BadBoom", "simulate --boom flexible", {"--boom must be rigid, modal or full, got 'flexible'"}},
+    {"BadBoomOptimize", "optimize --boom full", {"--boom must be rigid or modal", "got 'full'"}},
+    {"BadVariant", "simulate --variant speed", {"--variant must be torque or acceleration, got 'speed'"}},
+    {"BadIntegrator", "simulate --integrator euler", {"--integrator must be", "got 'euler'"}},
+    {"BadMethod", "optimize --method simplex", {"--method 'simplex' is not known", "hooke-jeeves"}},
+    {"BadEigenMethod", "modes --method qr", {"--method must be auto, dense or sparse, got 'qr'"}},
+    {"RigidContradictsModes", "simulate --boom rigid --modes 3", {"--boom rigid contradicts --modes 3"}},
+    {"RigidContradictsModesOptimize", "optimize --boom rigid --modes 2",
+     {"--boom rigid contradicts --modes 2"}},
+    {"FullContradictsModes", "simulate --boom full --modes 2", {"--boom full contradicts --modes"}},
+    {"TwoModels", "simulate a.toml b.toml", {"too many positional options"}},
+    {"VerifyWithoutModel", "verify", {"rfekit verify: error: MODEL is required"}},
+    {"VerifyWithoutDrive", "verify " RFEKIT_SOURCE_DIR "/examples/onshore.toml",
+     {"rfekit verify: error: --drive CSV is required"}},
+    {"MissingModelFile", "simulate /nonexistent/model.toml",
+     {"/nonexistent/model.toml: error: expected a readable file, found no such file"}},
+    {"MissingDriveFile", "simulate --drive /nonexistent/drive.csv",
+     {"/nonexistent/drive.csv: error:", "no such file"}},
+    {"ModelIsAFolder", "simulate " RFEKIT_SOURCE_DIR "/examples", {RFEKIT_SOURCE_DIR "/examples: error:"}},
+};
+
+class BadCommandLine : public ::testing::TestWithParam<BadOption> {};
+
+TEST_P(BadCommandLine, ExitsTwoWithAMessageNamingTheOption) {
+  const BadOption& c = GetParam();
+  const fs::path out = FreshOutDir(c.name);
+  // The common options go right after the command, so that the bad option stays last (e.g. a
+  // missing argument).
+  const std::string args = c.args;
+  const std::size_t space = args.find(' ');
+  const std::string command = args.substr(0, space);
+  const std::string rest = space == std::string::npos ? "" : args.substr(space + 1);
+  const CommandResult r =
+      RunWithTimeout(command + " --quiet --out '" + out.string() + "' " + rest);
+  EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+  for (const char* fragment : c.fragments) {
+    EXPECT_THAT(r.output, HasSubstr(fragment)) << c.args;
+  }
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("run failed"))) << r.output;
+  EXPECT_FALSE(fs::exists(out)) << c.args << " wrote " << out;
+  fs::remove_all(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInput, BadCommandLine, ::testing::ValuesIn(kBadOptions),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// ---------------------------------------------------------------------------------------------
+// Fuzzer findings (tests/fuzz/regressions/): each input either loads or is rejected with an
+// InputError naming the source; under the asan-ubsan preset any undefined behaviour fails here.
+
+std::vector<fs::path> RegressionInputs(const std::string& kind) {
+  std::vector<fs::path> files;
+  const fs::path dir = kFuzzRegressionDir / kind;
+  if (fs::exists(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(FuzzRegression, ModelFileInputsLoadOrAreRejectedCleanly) {
+  const auto files = RegressionInputs("model_file");
+  EXPECT_FALSE(files.empty());
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    const std::string text = ReadInputFile(f);
+    for (int loader = 0; loader < 2; ++loader) {
+      try {
+        if (loader == 0) {
+          (void)LoadOnshoreModelFromString(text, "<fuzz>");
+        } else {
+          (void)LoadBeamSpecFromString(text, "<fuzz>");
+        }
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind("<fuzz>", 0), 0u) << what;
+        // One line plus an optional hint line: control characters from the file are escaped.
+        const std::string first = what.substr(0, what.find("\n  hint: "));
+        EXPECT_EQ(first.find('\n'), std::string::npos) << what;
+        EXPECT_EQ(e.hint().find('\n'), std::string::npos) << what;
+      }
+    }
+  }
+}
+
+TEST(FuzzRegression, DriveCsvInputsReadOrAreRejectedCleanly) {
+  for (const auto& f : RegressionInputs("drive_csv")) {
+    SCOPED_TRACE(f.string());
+    try {
+      const DriveCsv csv = ReadDriveCsvFromString(ReadInputFile(f), "<fuzz>");
+      EXPECT_GE(csv.t.size(), 2u);
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("<fuzz>:", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rfekit::tools
