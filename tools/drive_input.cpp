@@ -29,12 +29,7 @@ optim::DriveFunction DriveFromCsv(const DriveCsv& csv, const optim::ThreePhaseLa
 
 optim::DriveFunction InitialDriveFunction(const crane::OnshoreCraneParams& params,
                                           crane::DriveVariant variant) {
-  crane::OnshoreCraneOptions options;
-  options.form = crane::BoomForm::kRigid;
-  options.variant = variant;
-  const crane::OnshoreCrane rigid(params, options);
-  const OnshoreDriveProblem problem(rigid, OnshoreProblemOptions());
-  return problem.DriveOf(problem.FullDecision(problem.InitialPoint()));
+  return LiftLayout(params, variant).Build(InitialDecision(params, variant));
 }
 
 double DriveUnitScale(const crane::OnshoreCraneParams& params, crane::DriveVariant variant) {

@@ -18,8 +18,7 @@ namespace rfekit::tools {
 optim::DriveFunction DriveFromCsv(const DriveCsv& csv, const optim::ThreePhaseLayout& layout);
 
 // The model's initial drive (DESIGN.md 5.1, the model file's "first approximation") in decision
-// units, exactly as `rfekit optimize` starts from it. Built on the rigid form of the crane (the
-// drive depends only on the parameters and the variant), so it costs one rigid lift.
+// units, exactly as `rfekit optimize` starts from it (no simulation).
 optim::DriveFunction InitialDriveFunction(const crane::OnshoreCraneParams& params,
                                           crane::DriveVariant variant);
 

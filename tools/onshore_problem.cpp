@@ -136,10 +136,11 @@ std::string OnshoreDriveProblem::DecisionUnit() const {
   return Variant() == crane::DriveVariant::kTorque ? "M_st" : "rad/s^2";
 }
 
-Eigen::VectorXd OnshoreDriveProblem::InitialPoint() const {
-  const auto& params = crane_->Params();
+Eigen::VectorXd InitialDecision(const crane::OnshoreCraneParams& params,
+                                crane::DriveVariant variant) {
+  const optim::ThreePhaseLayout layout = LiftLayout(params, variant);
   Eigen::VectorXd decision;
-  if (Variant() == crane::DriveVariant::kTorque) {
+  if (variant == crane::DriveVariant::kTorque) {
     decision = Eigen::Map<const Eigen::VectorXd>(params.torque_drive.initial.data(),
                                                  params.torque_drive.initial.size());
   } else if (!params.acceleration_drive.initial.empty()) {
@@ -147,14 +148,18 @@ Eigen::VectorXd OnshoreDriveProblem::InitialPoint() const {
                                                  params.acceleration_drive.initial.size());
   } else {
     const auto nodes = crane::InitialAccelerationDrive(params).Values();
-    decision = layout_.NodesToDecision(Eigen::Map<const Eigen::VectorXd>(nodes.data(), nodes.size()));
+    decision = layout.NodesToDecision(Eigen::Map<const Eigen::VectorXd>(nodes.data(), nodes.size()));
   }
-  if (decision.size() != layout_.DecisionSize()) {
+  if (decision.size() != layout.DecisionSize()) {
     throw std::invalid_argument("initial drive has " + std::to_string(decision.size()) +
                                 " values, the lift needs n1 + n2 + 1 = " +
-                                std::to_string(layout_.DecisionSize()));
+                                std::to_string(layout.DecisionSize()));
   }
-  return OptimiserPoint(decision);
+  return decision;
+}
+
+Eigen::VectorXd OnshoreDriveProblem::InitialPoint() const {
+  return OptimiserPoint(InitialDecision(crane_->Params(), Variant()));
 }
 
 Eigen::VectorXd OnshoreDriveProblem::FullDecision(const Eigen::VectorXd& x) const {

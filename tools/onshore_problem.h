@@ -55,6 +55,12 @@ optim::DriveInterpolation ToOptim(crane::DriveInterpolation interpolation);
 optim::ThreePhaseLayout LiftLayout(const crane::OnshoreCraneParams& params,
                                    crane::DriveVariant variant);
 
+// The model's initial drive as the full nodal decision (n1 + n2 + 1 values, decision units):
+// torque_drive.initial, acceleration_drive.initial, or the naive trapezoid of DESIGN.md 5.1.
+// No simulation. Throws std::invalid_argument when the model's list has the wrong length.
+Eigen::VectorXd InitialDecision(const crane::OnshoreCraneParams& params,
+                                crane::DriveVariant variant);
+
 // The drive a crane sees for an optim::DriveFunction in decision units (x `scale`).
 class FunctionDrive final : public crane::Drive {
  public:

@@ -1,6 +1,7 @@
 // rfekit simulate [MODEL] [options] and rfekit verify MODEL --drive CSV: one simulation of the
 // onshore crane with a given drive (default: the model's initial drive), writing
 // trajectory.csv and summary.json (DESIGN.md 7).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -128,10 +129,26 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
     function = DriveFromCsv(csv, layout);
     drive_source = vm["drive"].as<std::string>();
   } else {
-    OnshoreProblemOptions problem_options;
-    problem_options.simulation = simulation;
-    const OnshoreDriveProblem problem(crane, problem_options);
-    function = problem.DriveOf(problem.FullDecision(problem.InitialPoint()));
+    function = InitialDriveFunction(params, crane_options.variant);
+  }
+  // Issue 7: an RK4 step above the stability limit of the model's highest frequency is predicted
+  // from the model and reported before integrating (the same test the simulator makes).
+  const bool explicit_rk4 =
+      simulation.integrator == crane::IntegratorKind::kRk4 ||
+      (simulation.integrator == crane::IntegratorKind::kDefault &&
+       crane_options.form != crane::BoomForm::kFull);
+  if (explicit_rk4 && !vm["quiet"].as<bool>()) {
+    const double dt = simulation.dt > 0.0 ? simulation.dt : params.integration.dt;
+    const double omega = std::max({crane.HighestBoomFrequency(), crane.ContactFrequency(),
+                                   crane.RopeFrequency()});
+    constexpr double kRk4Limit = 2.78;  // h omega_max on the imaginary axis (2 sqrt 2, rounded down)
+    if (omega * dt > kRk4Limit) {
+      std::fprintf(stderr,
+                   "warning: RK4 step %g s is above the stability limit %.5g s of the model's "
+                   "highest frequency %.6g rad/s; expect divergence (use --integrator cvode or a "
+                   "smaller --dt)\n",
+                   dt, kRk4Limit / omega, omega);
+    }
   }
   const FunctionDrive drive(&function, scale);
 
@@ -170,19 +187,21 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   summary["integrator"] = r.integrator;
   summary["wall_seconds"] = wall;
   summary["warnings"] = r.warnings;
-  if (!r.ok) summary["failure"] = r.integration.message;
   summary["provenance"] = Provenance();
 
+  // A failed run writes nothing: earlier results in --out stay intact (issue 7).
+  if (!r.ok) throw RunError("simulation failed: " + r.integration.message);
   const std::filesystem::path out = vm["out"].as<std::string>();
   WriteFileAtomically(out / "trajectory.csv", TrajectoryCsv(rows));
   WriteJsonAtomically(out / "summary.json", summary);
   const bool quiet = vm["quiet"].as<bool>();
   if (!quiet) {
-    for (const auto& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const auto& w : r.warnings) {
+      if (w.find("stability limit") == std::string::npos) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
     std::printf("%s (%s, %d dof): %s\nwrote %s\n", ModelName(crane).c_str(), r.integrator.c_str(),
                 r.dof, r.BriefReport().c_str(), (out / "summary.json").string().c_str());
   }
-  if (!r.ok) throw RunError("simulation failed: " + r.integration.message);
   return kExitSuccess;
 }
 

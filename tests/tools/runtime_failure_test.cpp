@@ -112,7 +112,7 @@ TEST(RuntimeFailure, Rk4StabilityLimitIsPredictedFromTheHighestFrequencyOfTheMod
 // initial drive is simulated inside OnshoreDriveProblem's constructor, which throws on the
 // divergence before the RK4 stability warning is printed; the issue asks for the prediction to
 // be reported before integrating.
-TEST(RuntimeFailure, DISABLED_StabilityLimitIsReportedBeforeIntegratingTheInitialDrive) {
+TEST(RuntimeFailure, StabilityLimitIsReportedBeforeIntegratingTheInitialDrive) {
   const fs::path out = FreshDir("limit_initial");
   const CommandResult r =
       RunRfekit("simulate --boom full --integrator rk4 --dt 1e-3 --out '" + out.string() + "'");
@@ -125,7 +125,7 @@ TEST(RuntimeFailure, DISABLED_StabilityLimitIsReportedBeforeIntegratingTheInitia
 // DISABLED (bug in tools/simulate_command.cpp, reported to the lead): a failed simulate run
 // replaces summary.json and trajectory.csv of an earlier successful run in the same folder by
 // its failure record; issue 7 asks that a failed run leave earlier results intact.
-TEST(RuntimeFailure, DISABLED_FailedRunLeavesEarlierResultsIntact) {
+TEST(RuntimeFailure, FailedRunLeavesEarlierResultsIntact) {
   const fs::path out = FreshDir("keep");
   ASSERT_EQ(RunRfekit("simulate --boom rigid --quiet --out '" + out.string() + "'").exit_code, 0);
   const auto before = ReadFolder(out);
