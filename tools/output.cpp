@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -26,6 +27,7 @@ constexpr int kMaxPendingFiles = 32;
 constexpr int kMaxPathLength = 4096;
 struct PendingFile {
   std::atomic<bool> used{false};
+  std::atomic<int> writer{0};  // pid of a child process writing the file, 0 if none
   char path[kMaxPathLength] = {};
 };
 std::array<PendingFile, kMaxPendingFiles> g_pending;
@@ -43,12 +45,21 @@ int RegisterPending(const std::string& path) {
 }
 
 void UnregisterPending(int slot) {
-  if (slot >= 0) g_pending[slot].used.store(false);
+  if (slot >= 0) {
+    g_pending[slot].writer.store(0);
+    g_pending[slot].used.store(false);
+  }
 }
 
 extern "C" void HandleInterrupt(int signal_number) {
   for (auto& p : g_pending) {
-    if (p.used.load()) ::unlink(p.path);
+    if (!p.used.load()) continue;
+    const int writer = p.writer.load();
+    if (writer > 0) {
+      ::kill(writer, SIGKILL);
+      ::waitpid(writer, nullptr, 0);
+    }
+    ::unlink(p.path);
   }
   static const char kMessage[] = "\nrfekit: interrupted; partial outputs removed\n";
   [[maybe_unused]] auto ignored = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
@@ -56,6 +67,15 @@ extern "C" void HandleInterrupt(int signal_number) {
 }
 
 }  // namespace
+
+PendingTemporary::PendingTemporary(const std::filesystem::path& path)
+    : slot_(RegisterPending(path.string())) {}
+
+PendingTemporary::~PendingTemporary() { UnregisterPending(slot_); }
+
+void PendingTemporary::SetWriter(int pid) {
+  if (slot_ >= 0) g_pending[slot_].writer.store(pid);
+}
 
 void InstallInterruptHandlers() {
   struct sigaction action {};

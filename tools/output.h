@@ -15,6 +15,21 @@ namespace rfekit::tools {
 // exit with status 128 + signal. Called once by main().
 void InstallInterruptHandlers();
 
+// Registers a temporary file (and optionally the child process writing it) with the interrupt
+// handler for the lifetime of the guard: on SIGINT/SIGTERM the child is killed and the file
+// removed. For temporaries written by other programs (gnuplot draws into one).
+class PendingTemporary {
+ public:
+  explicit PendingTemporary(const std::filesystem::path& path);
+  ~PendingTemporary();
+  PendingTemporary(const PendingTemporary&) = delete;
+  PendingTemporary& operator=(const PendingTemporary&) = delete;
+  void SetWriter(int pid);  // the child process writing the file; 0 = none
+
+ private:
+  int slot_;
+};
+
 // Writes `content` to `path` atomically (temporary file in the same folder, fsync, rename).
 // Creates the parent folder when missing. Throws std::runtime_error naming the path on failure.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view content);

@@ -1,8 +1,11 @@
 #include "tools/plot.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -69,13 +72,48 @@ bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::str
   // gnuplot writes a temporary name in the destination folder; renamed when complete.
   const std::filesystem::path tmp = TemporaryPathFor(png);
   const std::string script = GnuplotScript(spec, tmp);
-  FILE* pipe = ::popen("gnuplot >/dev/null 2>&1", "w");
-  if (pipe == nullptr) {
+  // gnuplot runs as a child reading the script on stdin; the temporary and the child are
+  // registered with the interrupt handler, so an interrupted run leaves neither behind.
+  PendingTemporary pending(tmp);
+  int pipe_fds[2];
+  if (::pipe(pipe_fds) != 0) {
     if (error) *error = "cannot start gnuplot";
     return false;
   }
-  std::fwrite(script.data(), 1, script.size(), pipe);
-  const int status = ::pclose(pipe);
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(pipe_fds[0]);
+    ::close(pipe_fds[1]);
+    if (error) *error = "cannot start gnuplot";
+    return false;
+  }
+  if (child == 0) {
+    ::dup2(pipe_fds[0], STDIN_FILENO);
+    ::close(pipe_fds[0]);
+    ::close(pipe_fds[1]);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (null_fd >= 0) {
+      ::dup2(null_fd, STDOUT_FILENO);
+      ::dup2(null_fd, STDERR_FILENO);
+    }
+    ::execlp("gnuplot", "gnuplot", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  pending.SetWriter(child);
+  ::close(pipe_fds[0]);
+  size_t written = 0;
+  while (written < script.size()) {
+    const ssize_t n = ::write(pipe_fds[1], script.data() + written, script.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    written += static_cast<size_t>(n);
+  }
+  ::close(pipe_fds[1]);
+  int wait_status = 0;
+  while (::waitpid(child, &wait_status, 0) < 0 && errno == EINTR) {
+  }
+  pending.SetWriter(0);
+  const int status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 1;
   std::error_code ec;
   if (status != 0 || !std::filesystem::exists(tmp, ec)) {
     std::filesystem::remove(tmp, ec);

@@ -261,10 +261,9 @@ void KillSweep(bool check_figures) {
 
 TEST(Interrupt, KilledStudyLeavesEarlierOrCompleteResultsAndNoTemporaries) { KillSweep(false); }
 
-// DISABLED (bug in tools/plot.cpp / tools/output.cpp, reported): gnuplot draws each figure into
-// ".NAME.png.tmp.PID", which is not registered with the interrupt handler (RegisterPending is
-// internal to output.cpp), so a SIGTERM while a figure is drawn leaves that temporary behind.
-TEST(Interrupt, DISABLED_KilledStudyLeavesNoFigureTemporaries) { KillSweep(true); }
+// gnuplot draws each figure into ".NAME.png.tmp.PID"; the temporary and the gnuplot child are
+// registered with the interrupt handler (PendingTemporary), so no figure temporary survives.
+TEST(Interrupt, KilledStudyLeavesNoFigureTemporaries) { KillSweep(true); }
 
 }  // namespace
 }  // namespace rfekit::tools
