@@ -34,6 +34,12 @@ ParsedCommandLine ParseCommandLine(const std::string& command, const std::string
   return parsed;
 }
 
+crane::DriveVariant ParseVariant(const std::string& text) {
+  if (text == "torque") return crane::DriveVariant::kTorque;
+  if (text == "acceleration") return crane::DriveVariant::kAcceleration;
+  throw UsageError("--variant must be torque or acceleration, got '" + text + "'");
+}
+
 void RequireRange(const std::string& option, double value, double low, double high) {
   if (!std::isfinite(value) || value < low || value > high) {
     std::ostringstream os;

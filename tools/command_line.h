@@ -8,6 +8,8 @@
 
 #include <boost/program_options.hpp>
 
+#include "crane/onshore_crane.h"
+
 namespace rfekit::tools {
 
 namespace po = boost::program_options;
@@ -23,6 +25,9 @@ struct ParsedCommandLine {
 ParsedCommandLine ParseCommandLine(const std::string& command, const std::string& usage,
                                    const po::options_description& options,
                                    const std::vector<std::string>& args);
+
+// --variant: "torque" or "acceleration"; throws UsageError otherwise.
+crane::DriveVariant ParseVariant(const std::string& text);
 
 // Throws UsageError("--NAME must be ...") unless low <= value <= high.
 void RequireRange(const std::string& option, double value, double low, double high);

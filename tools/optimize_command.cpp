@@ -16,12 +16,6 @@
 
 namespace rfekit::tools {
 
-crane::DriveVariant ParseVariant(const std::string& text) {
-  if (text == "torque") return crane::DriveVariant::kTorque;
-  if (text == "acceleration") return crane::DriveVariant::kAcceleration;
-  throw UsageError("--variant must be torque or acceleration, got '" + text + "'");
-}
-
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);

@@ -21,7 +21,6 @@
 
 namespace rfekit::tools {
 
-crane::DriveVariant ParseVariant(const std::string& text);  // optimize_command.cpp
 
 namespace {
 

@@ -22,7 +22,6 @@
 
 namespace rfekit::tools {
 
-crane::DriveVariant ParseVariant(const std::string& text);  // optimize_command.cpp
 
 namespace {
 
