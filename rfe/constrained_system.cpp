@@ -53,8 +53,10 @@ ConstrainedMechanicalSystem::ConstrainedMechanicalSystem(ConstrainedSystem& syst
   g_dot_.setZero(c_);
   y_.setZero(n_);
   reactions_.setZero(c_);
-  mass_llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
-  schur_llt_ = Eigen::LLT<Eigen::MatrixXd>(c_);
+  // Sized by factorising identities: assigning an uncomputed Eigen::LLT would copy its
+  // uninitialised ComputationInfo (undefined behaviour, caught by UBSan).
+  mass_llt_.compute(Eigen::MatrixXd::Identity(n_, n_));
+  schur_llt_.compute(Eigen::MatrixXd::Identity(c_, c_));
   if (options_.solver == SaddlePointSolver::kLu) {
     saddle_.setZero(n_ + c_, n_ + c_);
     saddle_rhs_.setZero(n_ + c_);
