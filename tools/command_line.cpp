@@ -22,7 +22,9 @@ ParsedCommandLine ParseCommandLine(const std::string& command, const std::string
   positional.add("model", 1);
 
   ParsedCommandLine parsed;
-  po::store(po::command_line_parser(args).options(parse_set).positional(positional).run(),
+  // No guessing of abbreviated options: `--thread 2` is an error, not a silent `--threads 2`.
+  const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+  po::store(po::command_line_parser(args).options(parse_set).positional(positional).style(style).run(),
             parsed.options);
   if (parsed.options.count("help")) {
     std::cout << "usage: rfekit " << command << " " << usage << "\n\n" << all << "\n";

@@ -54,5 +54,11 @@ TEST(Cli, UnknownOptionExitsTwoAndNamesTheOption) {
   }
 }
 
+TEST(Cli, AbbreviatedOptionsAreNotGuessed) {
+  const auto r = RunRfekit("optimize --thread 2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("thread"));
+}
+
 }  // namespace
 }  // namespace rfekit::tools
