@@ -5,18 +5,17 @@
 #include <benchmark/benchmark.h>
 
 #include "modal/modal_analysis.h"
+#include "crane/onshore_params.h"
 #include "rfe/rfe_model.h"
 
 namespace {
 
 using rfekit::modal::EigenMethod;
 
+// The built-in model's boom (MODELS.md 4.4) divided into n segments.
 rfekit::rfe::RfeModel Boom(int n) {
-  rfekit::rfe::BeamSpec spec;
+  rfekit::rfe::BeamSpec spec = rfekit::crane::OnshoreCraneParams::DefaultBoom();
   spec.elements = n;
-  spec.sections = {rfekit::rfe::BeamSection{30.0, 1.5e9, {}, {}, {}, 8000.0 / 30.0, 0}};
-  spec.point_masses = {rfekit::rfe::PointMass{30.0, 500.0, 0.0}};
-  spec.damping_ratio = 0.02;
   return rfekit::rfe::RfeModel::Build(spec);
 }
 
