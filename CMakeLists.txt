@@ -36,7 +36,22 @@ if(RFEKIT_WARNINGS_AS_ERRORS)
   target_compile_options(rfekit_options INTERFACE -Werror)
 endif()
 target_compile_definitions(rfekit_options INTERFACE $<$<CONFIG:Debug>:_GLIBCXX_ASSERTIONS>)
-target_include_directories(rfekit_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(rfekit_options INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The dependency rule, enforced by include paths (docs/architecture.md): every module's headers
+# are reachable only through its own include root, build/include/<target>/<module path>, a link
+# to the module's folder. A target sees its own headers and those of the targets it links, so a
+# module that includes a header of a module above it, or of one it does not depend on, does not
+# compile. (Tests and benchmarks see everything: they are not modules.)
+function(rfekit_module_includes target module_path)
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  get_filename_component(parent ${root}/${module_path} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(NOT EXISTS ${root}/${module_path})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${module_path} ${root}/${module_path} SYMBOLIC)
+  endif()
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
 
 configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rfekit/version.h @ONLY)
 

@@ -5,5 +5,5 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmar
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE rfekit::tools benchmark::benchmark rfekit_options)
+  target_link_libraries(${name} PRIVATE rfekit::cli benchmark::benchmark rfekit_options)
 endforeach()

@@ -1,13 +1,18 @@
 // rfekit::optim benchmarks: Hooke-Jeeves bookkeeping overhead per evaluation on a cheap function,
 // parallel speed-up of the speculative poll and of multi-start on an artificially expensive
-// function, and DriveFunction evaluation cost inside a right-hand-side-like sweep.
+// function, DriveFunction evaluation cost inside a right-hand-side-like sweep, and the per-candidate
+// cost of DriveParameterisation (Expand + Build of two channels with two eliminated conditions).
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "optim/drive_parameterisation.h"
 #include "optim/hooke_jeeves.h"
 #include "optim/multi_start.h"
 #include "optim/three_phase_layout.h"
+#include "optim/uniform_layout.h"
 
 namespace {
 
@@ -19,7 +24,7 @@ using rfekit::optim::Problem;
 Problem Quadratic(int n, int work) {
   Problem p;
   for (int i = 0; i < n; ++i) p.variables.push_back({"x", -1.0, 1.0, 0.0});
-  p.objective = [work](const Eigen::VectorXd& x, int, Evaluation* out) {
+  p.SetObjective([work](const Eigen::VectorXd& x, Evaluation* out) {
     double f = 0.0;
     for (Eigen::Index i = 0; i < x.size(); ++i) f += (i + 1.0) * std::pow(x[i] - 0.1 * i + 0.3, 2);
     double sink = 0.0;
@@ -27,7 +32,7 @@ Problem Quadratic(int n, int work) {
     benchmark::DoNotOptimize(sink);
     out->value = f;
     return EvaluationStatus::kSuccess;
-  };
+  });
   return p;
 }
 
@@ -109,6 +114,44 @@ void BM_DriveFunctionSweep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kSteps);
 }
 BENCHMARK(BM_DriveFunctionSweep);
+
+// Free decision -> full decision -> two drive functions, as an evaluator does per candidate: a
+// three-phase torque (n1 = n2 = state.range(0)) and a uniform slewing acceleration with the same
+// node count whose end velocity and end angle are fixed by two eliminated conditions.
+void BM_DriveParameterisationExpandBuild(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  auto torque = std::make_shared<rfekit::optim::ThreePhaseLayout>();
+  torque->t_a = 0.0;
+  torque->t_r = 2.0;
+  torque->t_h = 6.0;
+  torque->t_b = 8.0;
+  torque->n1 = n;
+  torque->n2 = n;
+  torque->interpolation = rfekit::optim::DriveInterpolation::kCubicSpline;
+  auto slew = std::make_shared<rfekit::optim::UniformLayout>();
+  slew->t_start = 0.0;
+  slew->t_end = 8.0;
+  slew->intervals = 2 * n;
+  slew->interpolation = rfekit::optim::DriveInterpolation::kCubicSpline;
+  rfekit::optim::DriveParameterisation p;
+  p.AddChannel({"torque", "m_N g r_b", torque, 0.0, 2.0});
+  p.AddChannel({"gamma_ddot", "rad/s^2", slew, -0.5, 0.5});
+  const int last = p.FullSize() - 1;
+  p.AddCondition({"slew at rest", p.ChannelRow(1, slew->IntegralCoefficients(8.0)), 0.0, last});
+  p.AddCondition({"slew at 1 rad", p.ChannelRow(1, slew->DoubleIntegralCoefficients(8.0)), 1.0, last - 1});
+  Eigen::VectorXd free = Eigen::VectorXd::LinSpaced(p.FreeSize(), 0.1, 0.3);
+  Eigen::VectorXd full(p.FullSize());
+  rfekit::optim::DriveParameterisation::Workspace workspace = p.MakeWorkspace();
+  std::vector<rfekit::optim::DriveFunction> drives(2);
+  for (auto _ : state) {
+    free[0] += 1e-9;
+    p.Expand(free, full);
+    p.Build(full, &workspace, drives);
+    benchmark::DoNotOptimize(drives[1].Value(4.0));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DriveParameterisationExpandBuild)->Arg(5)->Arg(20);
 
 }  // namespace
 BENCHMARK_MAIN();

@@ -87,11 +87,15 @@ void DriveFunction::Append(const DriveFunction& other) {
 void DriveFunction::FinishIntegrals() {
   const std::size_t p = pieces_.size();
   integrals_.resize(p + 1);
+  double_integrals_.resize(p + 1);
   integrals_[0] = 0.0;
+  double_integrals_[0] = 0.0;
   for (std::size_t i = 0; i < p; ++i) {
     const double h = times_[i + 1] - times_[i];
     const Piece& q = pieces_[i];
     integrals_[i + 1] = integrals_[i] + h * (q.d + h * (q.c / 2.0 + h * (q.b / 3.0 + h * q.a / 4.0)));
+    double_integrals_[i + 1] =
+        double_integrals_[i] + h * (integrals_[i] + h * (q.d / 2.0 + h * (q.c / 6.0 + h * (q.b / 12.0 + h * q.a / 20.0))));
   }
 }
 
@@ -155,6 +159,24 @@ double DriveFunction::Integral(double t, int* cursor) const {
   const Piece& q = pieces_[i];
   const double tau = t - times_[i];
   return integrals_[i] + tau * (q.d + tau * (q.c / 2.0 + tau * (q.b / 3.0 + tau * q.a / 4.0)));
+}
+
+double DriveFunction::DoubleIntegral(double t, int* cursor) const {
+  // Antiderivative of Integral(): on piece i, I_i + tau (d + tau (c/2 + tau (b/3 + tau a/4))) integrates
+  // to J_i + tau (I_i + tau (d/2 + tau (c/6 + tau (b/12 + tau a/20)))).
+  if (t <= times_.front()) {
+    const double tau = t - times_.front();
+    return 0.5 * tau * tau * pieces_.front().d;
+  }
+  if (t >= times_.back()) {
+    const double tau = t - times_.back();
+    return double_integrals_.back() + tau * (integrals_.back() + 0.5 * tau * end_value_);
+  }
+  const int i = Locate(t, cursor);
+  const Piece& q = pieces_[i];
+  const double tau = t - times_[i];
+  return double_integrals_[i] +
+         tau * (integrals_[i] + tau * (q.d / 2.0 + tau * (q.c / 6.0 + tau * (q.b / 12.0 + tau * q.a / 20.0))));
 }
 
 }  // namespace rfekit::optim

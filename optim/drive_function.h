@@ -47,6 +47,9 @@ class DriveFunction {
   double Derivative(double t, int* cursor = nullptr) const;
   double SecondDerivative(double t, int* cursor = nullptr) const;
   double Integral(double t, int* cursor = nullptr) const;
+  // Repeated integral integral_{t_0}^{t} integral_{t_0}^{s} M dtau ds [unit s^2], exact on every
+  // piece (e.g. an angle from a prescribed acceleration); continued outside [t_0, t_p] like Integral.
+  double DoubleIntegral(double t, int* cursor = nullptr) const;
   // Value and derivative together (one interval search).
   void Evaluate(double t, double* value, double* derivative, int* cursor = nullptr) const;
 
@@ -61,11 +64,12 @@ class DriveFunction {
   int Locate(double t, int* cursor) const;  // piece index for t inside [t_0, t_p]
   void CheckKnots(const Eigen::Ref<const Eigen::VectorXd>& times,
                   const Eigen::Ref<const Eigen::VectorXd>& values) const;
-  void FinishIntegrals();  // cumulative integrals at the knots
+  void FinishIntegrals();  // cumulative (repeated) integrals at the knots
 
   std::vector<double> times_;       // knots t_0..t_p [s]
   std::vector<Piece> pieces_;       // p pieces
   std::vector<double> integrals_;   // integral over [t_0, t_i], i = 0..p [unit s]
+  std::vector<double> double_integrals_;  // repeated integral over [t_0, t_i], i = 0..p [unit s^2]
   double end_value_ = 0.0;          // M(t_p) [unit]
   Eigen::VectorXd spline_scratch_;  // Thomas algorithm work space
   Eigen::VectorXd spline_s_;        // knot second derivatives

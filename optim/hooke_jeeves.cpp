@@ -64,7 +64,8 @@ class Search {
         summary_(summary),
         n_(problem.NumVariables()),
         threads_(control.allow_threads ? options.threads : 1),
-        window_(threads_ > 1 ? threads_ : 1) {
+        window_(threads_ > 1 ? threads_ : 1),
+        evaluators_(RunEvaluators(problem, control, threads_, "HookeJeeves", &own_evaluators_, &first_worker_)) {
     if (threads_ > 1) pool_ = std::make_unique<ThreadPool>(threads_);
     candidates_.resize(static_cast<std::size_t>(2 * window_ + 1));
     for (Candidate& c : candidates_) c.point.eval = problem.MakeEvaluation();
@@ -139,8 +140,10 @@ class Search {
  private:
   bool BudgetLeft() const { return summary_->evaluations < options_.max_evaluations; }
 
-  void Evaluate(Point* p, int worker_offset = 0) {
-    p->ok = EvaluateObjective(problem_, p->x, control_.worker + worker_offset, &p->eval);
+  // Evaluates p on the run's worker `worker` (0 for sequential evaluations; the thread-pool worker in
+  // the parallel poll, so two concurrent evaluations never share an evaluator).
+  void Evaluate(Point* p, int worker = 0) {
+    p->ok = EvaluateObjective(problem_, evaluators_[first_worker_ + worker], p->x, &p->eval);
     p->merit = p->ok ? PenalisedValue(problem_, p->eval) : kInf;
     if (std::isnan(p->merit)) p->merit = kInf;
   }
@@ -260,6 +263,9 @@ class Search {
   int n_;
   int threads_;
   int window_;  // coordinates per speculative window
+  std::unique_ptr<EvaluatorPool> own_evaluators_;  // when control.evaluators is null
+  int first_worker_ = 0;                           // pool index of the run's worker 0
+  EvaluatorPool& evaluators_;                      // threads_ entries from first_worker_
   std::unique_ptr<ThreadPool> pool_;
   std::vector<Candidate> candidates_;
   Eigen::VectorXd step0_;

@@ -4,6 +4,7 @@
 // piecewise linear is c . x = -alpha'(t_A) (c from ThreePhaseLayout::IntegralCoefficients); the
 // optimiser then works on the reduced vector (all entries but `index`) [MODELS.md 1.3 PROPOSAL].
 // The solved entry is not bounded by the optimiser: check its bounds in the objective.
+// Several conditions on stacked drive channels: DriveParameterisation (same arithmetic for one).
 
 #include <Eigen/Dense>
 

@@ -98,9 +98,14 @@ void MultiStart(const Problem& problem, const Minimizer& minimizer, const Eigen:
       progress(p);
     };
   }
-  ThreadPool pool(std::min(options.threads, k_starts));
+  // One evaluator per pool thread, made before any run starts; each run evaluates sequentially on
+  // the evaluator of the thread that runs it.
+  const int threads = std::min(options.threads, k_starts);
+  EvaluatorPool evaluators(problem, threads);
+  ThreadPool pool(threads);
   pool.ParallelFor(k_starts, [&](int k, int worker) {
     RunControl control;
+    control.evaluators = &evaluators;
     control.worker = worker;
     control.start_index = k;
     control.allow_threads = false;

@@ -21,7 +21,7 @@ enum class StartSampling {
 struct MultiStartOptions {
   int starts = 1;      // K >= 1 runs; start 0 is the given x0
   std::uint64_t seed = 1;  // explicit seed of the start points (same seed, same starts)
-  int threads = 1;     // T >= 1 runs at once; each run evaluates sequentially on its own worker
+  int threads = 1;     // T >= 1 runs at once; each run evaluates sequentially on its thread's evaluator
   StartSampling sampling = StartSampling::kUniform;
 
   bool IsValid(std::string* error) const;
@@ -47,8 +47,10 @@ std::vector<Eigen::VectorXd> MultiStartPoints(const Problem& problem, const Eige
 // (Omega), infeasible ones by best_merit. Ties are "not better" (the lower start index wins).
 bool IsBetterRun(const Summary& a, const Summary& b);
 
-// Runs `minimizer` from every start point (with RunControl::allow_threads = false and worker = the
-// pool thread index, so the objective sees workers 0..T-1) and picks the best run by IsBetterRun.
+// Runs `minimizer` from every start point and picks the best run by IsBetterRun. Makes one
+// EvaluatorPool of min(T, K) evaluators (one per thread) and runs each start with
+// RunControl::evaluators = that pool, worker = the thread index and allow_threads = false, so an
+// evaluator is only ever used by the thread that owns it.
 // progress (optional) is called serialised, with the start index of the reporting run.
 // Throws std::invalid_argument on invalid options or input; an exception of a run is rethrown.
 void MultiStart(const Problem& problem, const Minimizer& minimizer, const Eigen::VectorXd& x0,

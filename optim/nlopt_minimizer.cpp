@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -66,6 +67,7 @@ struct Context {
   const Problem* problem = nullptr;
   const NloptOptions* options = nullptr;
   const RunControl* control = nullptr;
+  Evaluator* evaluator = nullptr;  // the run's one worker
   Summary* summary = nullptr;
   bool penalised = false;          // minimise the merit instead of Omega
   Eigen::VectorXd lower, range;    // x = lower + range .* u
@@ -96,7 +98,7 @@ struct Context {
     for (int i = 0; i < n; ++i) x[i] = lower[i] + range[i] * u[i];
     x = problem->Project(x);  // guard against round-off just outside the box
     try {
-      ok = EvaluateObjective(*problem, x, control->worker, &eval);
+      ok = EvaluateObjective(*problem, *evaluator, x, &eval);
     } catch (...) {
       error = std::current_exception();
       throw nlopt::forced_stop();
@@ -183,6 +185,9 @@ void NloptMinimizer::Minimize(const Problem& problem, const Eigen::VectorXd& x0,
   ctx.problem = &problem;
   ctx.options = &options_;
   ctx.control = &control;
+  std::unique_ptr<EvaluatorPool> own_evaluators;
+  int worker = 0;
+  ctx.evaluator = &RunEvaluators(problem, control, 1, "NloptMinimizer", &own_evaluators, &worker)[worker];
   ctx.summary = summary;
   ctx.penalised = !UsesRealConstraints(options_.algorithm);
   ctx.lower = problem.Lower();

@@ -1,9 +1,11 @@
 #include "optim/problem.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace rfekit::optim {
 namespace {
@@ -24,7 +26,26 @@ bool CheckConstraint(const Constraint& c, const char* kind, std::size_t index, s
   return false;
 }
 
+// The evaluator of Problem::SetObjective: forwards to a function shared by all its evaluators.
+class FunctionEvaluator final : public Evaluator {
+ public:
+  explicit FunctionEvaluator(std::shared_ptr<const ObjectiveFunction> function) : function_(std::move(function)) {}
+  EvaluationStatus Evaluate(const Eigen::VectorXd& x, Evaluation* out) override { return (*function_)(x, out); }
+
+ private:
+  std::shared_ptr<const ObjectiveFunction> function_;
+};
+
 }  // namespace
+
+void Problem::SetObjective(ObjectiveFunction function) {
+  if (!function) {
+    make_evaluator = nullptr;
+    return;
+  }
+  auto shared = std::make_shared<const ObjectiveFunction>(std::move(function));
+  make_evaluator = [shared]() -> std::unique_ptr<Evaluator> { return std::make_unique<FunctionEvaluator>(shared); };
+}
 
 bool Problem::IsValid(std::string* error) const {
   std::ostringstream msg;
@@ -47,8 +68,8 @@ bool Problem::IsValid(std::string* error) const {
   }
   for (std::size_t i = 0; ok && i < inequalities.size(); ++i) ok = CheckConstraint(inequalities[i], "inequality", i, &msg);
   for (std::size_t i = 0; ok && i < equalities.size(); ++i) ok = CheckConstraint(equalities[i], "equality", i, &msg);
-  if (ok && !objective) {
-    msg << "Problem: no objective callback set";
+  if (ok && !make_evaluator) {
+    msg << "Problem: no evaluator factory set (set make_evaluator, or call SetObjective)";
     ok = false;
   }
   if (!ok && error != nullptr) *error = msg.str();
@@ -121,14 +142,38 @@ double MaxScaledViolation(const Problem& problem, const Evaluation& e) {
 
 bool IsFeasible(const Problem& problem, const Evaluation& e) { return MaxScaledViolation(problem, e) <= 0.0; }
 
-bool EvaluateObjective(const Problem& problem, const Eigen::VectorXd& x, int worker, Evaluation* out) {
+EvaluatorPool::EvaluatorPool(const Problem& problem, int workers) {
+  if (workers < 1) {
+    throw std::invalid_argument("EvaluatorPool: workers = " + std::to_string(workers) + ", must be >= 1");
+  }
+  if (!problem.make_evaluator) {
+    throw std::invalid_argument(
+        "EvaluatorPool: the problem has no evaluator factory (set Problem::make_evaluator, or call SetObjective)");
+  }
+  evaluators_.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w) {
+    std::unique_ptr<Evaluator> evaluator = problem.make_evaluator();
+    if (!evaluator) {
+      throw std::invalid_argument("EvaluatorPool: Problem::make_evaluator returned null (for worker " +
+                                  std::to_string(w) + "); it must return a new evaluator on every call");
+    }
+    evaluators_.push_back(std::move(evaluator));
+  }
+}
+
+Evaluator& EvaluatorPool::operator[](int worker) {
+  assert(worker >= 0 && worker < size() && "EvaluatorPool: worker index out of range");
+  return *evaluators_[static_cast<std::size_t>(worker)];
+}
+
+bool EvaluateObjective(const Problem& problem, Evaluator& evaluator, const Eigen::VectorXd& x, Evaluation* out) {
   const auto n_g = static_cast<Eigen::Index>(problem.inequalities.size());
   const auto n_h = static_cast<Eigen::Index>(problem.equalities.size());
   if (out->inequality.size() != n_g) out->inequality.resize(n_g);
   if (out->equality.size() != n_h) out->equality.resize(n_h);
-  const EvaluationStatus status = problem.objective(x, worker, out);
+  const EvaluationStatus status = evaluator.Evaluate(x, out);
   if (out->inequality.size() != n_g || out->equality.size() != n_h) {
-    throw std::logic_error("Objective callback resized the constraint vectors of its Evaluation");
+    throw std::logic_error("Evaluator::Evaluate resized the constraint vectors of its Evaluation");
   }
   const bool ok = status == EvaluationStatus::kSuccess && std::isfinite(out->value) &&
                   out->inequality.allFinite() && out->equality.allFinite();

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,18 +45,44 @@ struct Evaluation {
   Eigen::VectorXd equality;                               // h_j(x), j = 0..n_h-1
 };
 
-// The objective callback. Called concurrently from several threads, each call with a distinct
-// worker index in [0, threads) (the threads of the optimiser or of the multi-start), so per-worker
-// scratch indexed by `worker` needs no lock. Must be deterministic in x (results of every
-// optimiser are then deterministic and independent of the thread count). A returned kSuccess with
-// a non-finite value or constraint is treated as kFailure. Exceptions propagate out of Minimize.
-using Objective = std::function<EvaluationStatus(const Eigen::VectorXd& x, int worker, Evaluation* out)>;
+// One worker's evaluation state (Pinocchio's Data to the Problem's Model): it may keep mutable
+// scratch (simulation workspaces, cached vectors) because it is used by one thread at a time. The
+// optimisers never share an evaluator between concurrent evaluations (see EvaluatorPool).
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  // Omega, g and h at x into *out, whose vectors the optimiser sized before the call (never resize
+  // them). Must be deterministic in x (the results of every optimiser are then deterministic and
+  // independent of the thread count), whatever this evaluator evaluated before. A returned kSuccess
+  // with a non-finite value or constraint is treated as kFailure. Exceptions propagate out of
+  // Minimize.
+  virtual EvaluationStatus Evaluate(const Eigen::VectorXd& x, Evaluation* out) = 0;
+
+ protected:
+  Evaluator() = default;
+  Evaluator(const Evaluator&) = default;
+  Evaluator& operator=(const Evaluator&) = default;
+};
+
+// Makes one new evaluator per call. Must be safe to call from any thread, and never returns null.
+using EvaluatorFactory = std::function<std::unique_ptr<Evaluator>()>;
+
+// A stateless objective: Omega, g and h at x, same contract as Evaluator::Evaluate. Used through
+// Problem::SetObjective, it is called concurrently from several threads, so it must be safe to call
+// concurrently (no shared mutable state).
+using ObjectiveFunction = std::function<EvaluationStatus(const Eigen::VectorXd& x, Evaluation* out)>;
 
 struct Problem {
   std::vector<Variable> variables;
   std::vector<Constraint> inequalities;  // g_i(x) <= 0
   std::vector<Constraint> equalities;    // h_j(x) = 0
-  Objective objective;
+  // Makes the evaluators of the optimisers' workers (one per worker, see EvaluatorPool). The
+  // problem itself is constant: all mutable evaluation state lives in the evaluators.
+  EvaluatorFactory make_evaluator;
+
+  // Convenience for stateless objectives: make_evaluator then makes evaluators that all call (a
+  // shared copy of) `function`, which must therefore be safe to call concurrently.
+  void SetObjective(ObjectiveFunction function);
 
   int NumVariables() const { return static_cast<int>(variables.size()); }
   // False (and a message naming the variable/constraint, its value and the rule) when unusable.
@@ -79,8 +106,30 @@ double MaxScaledViolation(const Problem& problem, const Evaluation& evaluation);
 // g_i <= tol_i and |h_j| <= tol_j for all constraints.
 bool IsFeasible(const Problem& problem, const Evaluation& evaluation);
 
-// Calls the objective and normalises the outcome: returns true on a successful, finite evaluation.
-// Sizes *out if needed (allocation only the first time).
-bool EvaluateObjective(const Problem& problem, const Eigen::VectorXd& x, int worker, Evaluation* out);
+// The evaluators of one problem for the workers 0..size()-1 of a run (the threads of an optimiser or
+// of a multi-start), all made in the constructor so that handing them out needs no locking. Worker w
+// uses operator[](w) only; two threads never use the same worker index at once.
+class EvaluatorPool {
+ public:
+  // workers >= 1 evaluators from problem.make_evaluator, made on the calling thread in worker order.
+  // Throws std::invalid_argument if workers < 1, the factory is not set or it returns null.
+  EvaluatorPool(const Problem& problem, int workers);
+  EvaluatorPool(const EvaluatorPool&) = delete;
+  EvaluatorPool& operator=(const EvaluatorPool&) = delete;
+  EvaluatorPool(EvaluatorPool&&) = default;
+  EvaluatorPool& operator=(EvaluatorPool&&) = default;
+
+  int size() const { return static_cast<int>(evaluators_.size()); }
+  // The evaluator of `worker`, 0 <= worker < size() (checked by an assertion in debug builds).
+  Evaluator& operator[](int worker);
+
+ private:
+  std::vector<std::unique_ptr<Evaluator>> evaluators_;
+};
+
+// Calls evaluator.Evaluate and normalises the outcome: returns true on a successful, finite
+// evaluation (otherwise out->value = +inf). Sizes *out if needed (allocation only the first time).
+// Throws std::logic_error if the evaluator resized the constraint vectors.
+bool EvaluateObjective(const Problem& problem, Evaluator& evaluator, const Eigen::VectorXd& x, Evaluation* out);
 
 }  // namespace rfekit::optim

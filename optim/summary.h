@@ -11,6 +11,8 @@
 
 namespace rfekit::optim {
 
+class EvaluatorPool;  // optim/problem.h
+
 enum class TerminationType {
   kNotRun,          // Minimize was not called (or threw)
   kConverged,       // the step / x tolerance was reached
@@ -63,8 +65,14 @@ using ProgressCallback = std::function<void(const Progress&)>;
 
 // How a Minimizer is run.
 struct RunControl {
-  int worker = 0;          // worker index passed to the objective for sequential evaluations
-  int start_index = 0;     // reported in Progress
+  // Evaluators of the run's workers, or null: the minimizer then makes its own pool (of the workers
+  // it uses: Hooke-Jeeves its threads when allow_threads, else 1; NLopt 1) and `worker` is ignored.
+  // With a pool, the run uses pool entries worker .. worker + (workers it uses) - 1, which must
+  // exist (std::invalid_argument otherwise) and must not be used by anyone else during the run.
+  // The pool must have been made from the problem being minimised.
+  EvaluatorPool* evaluators = nullptr;
+  int worker = 0;             // first pool entry of the run (sequential evaluations use this one)
+  int start_index = 0;        // reported in Progress
   bool allow_threads = true;  // false: evaluate sequentially on `worker` only (multi-start sets it)
   ProgressCallback progress;  // optional
 };

@@ -25,9 +25,16 @@ bool ThreePhaseLayout::IsValid(std::string* error) const {
   return false;
 }
 
-void ThreePhaseLayout::Validate() const {
-  std::string error;
-  if (!IsValid(&error)) throw std::invalid_argument(error);
+int ThreePhaseLayout::NodeOfDecision(int i) const {
+  if (i < 0 || i >= DecisionSize()) {
+    throw std::invalid_argument("ThreePhaseLayout::NodeOfDecision: decision index " + std::to_string(i) +
+                                " outside 0.." + std::to_string(DecisionSize() - 1));
+  }
+  return i <= n1 ? i : i + 1;
+}
+
+std::unique_ptr<LayoutWorkspace> ThreePhaseLayout::MakeWorkspace() const {
+  return std::make_unique<ThreePhaseWorkspace>();
 }
 
 void ThreePhaseLayout::NodeTimes(Eigen::Ref<Eigen::VectorXd> times) const {
@@ -104,6 +111,16 @@ void ThreePhaseLayout::Build(const Eigen::Ref<const Eigen::VectorXd>& decision, 
                            end_condition);
   drive->Append(w.steady);
   drive->Append(w.braking);
+}
+
+void ThreePhaseLayout::Build(const Eigen::Ref<const Eigen::VectorXd>& decision, LayoutWorkspace* workspace,
+                             DriveFunction* drive) const {
+  auto* own = dynamic_cast<ThreePhaseWorkspace*>(workspace);
+  if (own == nullptr) {
+    throw std::invalid_argument(
+        "ThreePhaseLayout::Build: the workspace is not a ThreePhaseWorkspace (make it with MakeWorkspace())");
+  }
+  Build(decision, own, drive);
 }
 
 DriveFunction ThreePhaseLayout::Build(const Eigen::Ref<const Eigen::VectorXd>& decision) const {

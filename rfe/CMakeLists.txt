@@ -1,6 +1,6 @@
-# rfekit::rfe — see DESIGN.md section 3 for what this module owns.
+# rfekit::rfe — docs/architecture.md says what this module owns.
 file(GLOB RFEKIT_RFE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rfekit_rfe ${RFEKIT_RFE_SOURCES})
 add_library(rfekit::rfe ALIAS rfekit_rfe)
 target_link_libraries(rfekit_rfe PUBLIC Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared PRIVATE rfekit_options)
-target_include_directories(rfekit_rfe PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+rfekit_module_includes(rfekit_rfe rfe)

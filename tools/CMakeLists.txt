@@ -1,8 +1,14 @@
-# tools/: the rfekit command line and the glue that ties the modules together.
-# rfekit_tools is the library part (model files, studies, outputs) so that tests can link it;
-# main.cpp is only the entry point.
-file(GLOB RFEKIT_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM RFEKIT_TOOLS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+# tools/: three libraries on top of the modules, dependencies pointing down (study <- io <- cli):
+#   rfekit::study  tools/study/  the studies as a library (optimise + verify, reduction, bench); no I/O
+#   rfekit::io     tools/io/     model files and the crane-kind registry, outputs, plots, reports
+#   rfekit::cli    tools/cli/    the `rfekit` command line (option parsing, calls, messages)
+# and the `rfekit` executable (tools/cli/main.cpp).
+
+file(GLOB RFEKIT_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+add_library(rfekit_study ${RFEKIT_STUDY_SOURCES})
+add_library(rfekit::study ALIAS rfekit_study)
+target_link_libraries(rfekit_study PUBLIC rfekit::crane rfekit::optim PRIVATE rfekit_options)
+rfekit_module_includes(rfekit_study tools/study)
 
 # The built-in default model is examples/onshore.toml, embedded at build time.
 set(RFEKIT_EMBEDDED_MODEL ${PROJECT_SOURCE_DIR}/examples/onshore.toml)
@@ -14,11 +20,20 @@ add_custom_command(
   DEPENDS ${RFEKIT_EMBEDDED_MODEL} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding examples/onshore.toml as the built-in model")
 
-add_library(rfekit_tools ${RFEKIT_TOOLS_SOURCES} ${RFEKIT_EMBEDDED_CPP})
-add_library(rfekit::tools ALIAS rfekit_tools)
-target_link_libraries(rfekit_tools PUBLIC rfekit::crane rfekit::optim tomlplusplus::tomlplusplus
-                      Boost::program_options nlohmann_json::nlohmann_json PRIVATE rfekit_options)
-target_include_directories(rfekit_tools PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+file(GLOB RFEKIT_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(rfekit_io ${RFEKIT_IO_SOURCES} ${RFEKIT_EMBEDDED_CPP})
+add_library(rfekit::io ALIAS rfekit_io)
+target_link_libraries(rfekit_io PUBLIC rfekit::study tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json PRIVATE rfekit_options)
+rfekit_module_includes(rfekit_io tools/io)
+target_include_directories(rfekit_io PUBLIC ${PROJECT_BINARY_DIR}/generated)
 
-add_executable(rfekit main.cpp)
-target_link_libraries(rfekit PRIVATE rfekit::tools rfekit_options)
+file(GLOB RFEKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(REMOVE_ITEM RFEKIT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(rfekit_cli ${RFEKIT_CLI_SOURCES})
+add_library(rfekit::cli ALIAS rfekit_cli)
+target_link_libraries(rfekit_cli PUBLIC rfekit::io Boost::program_options PRIVATE rfekit_options)
+rfekit_module_includes(rfekit_cli tools/cli)
+
+add_executable(rfekit cli/main.cpp)
+target_link_libraries(rfekit PRIVATE rfekit::cli rfekit_options)

@@ -127,6 +127,45 @@ TEST(DriveFunction, CursorEvaluationMatchesBinarySearchInBothDirections) {
   }
 }
 
+TEST(DriveFunction, DoubleIntegralIsTheRepeatedIntegralInClosedForm) {
+  // Clamped spline through f = 4 (2 u^3 - 3 u^2) + 1.5, u = (t - 1)/T, reproduces f (as above), so
+  // its repeated integral from t = 1 is G = T^2 4 (u^5/10 - u^4/4) + 0.75 (t - 1)^2.
+  const double T = 2.5;
+  auto f = [&](double t) { const double u = (t - 1.0) / T; return 4.0 * (2 * u * u * u - 3 * u * u) + 1.5; };
+  auto G = [&](double t) {
+    const double u = (t - 1.0) / T;
+    return T * T * 4.0 * (std::pow(u, 5) / 10.0 - std::pow(u, 4) / 4.0) + 0.75 * (t - 1.0) * (t - 1.0);
+  };
+  const Eigen::VectorXd t = NonUniformKnots(1.0, 1.0 + T, 7);
+  Eigen::VectorXd m(t.size());
+  for (Eigen::Index i = 0; i < t.size(); ++i) m[i] = f(t[i]);
+  DriveFunction drive;
+  drive.SetCubicSpline(t, m, EndCondition::kClamped, EndCondition::kClamped);
+  int cursor = 0;
+  for (int k = 0; k <= 200; ++k) {
+    const double tk = 1.0 + T * k / 200.0;
+    EXPECT_NEAR(drive.DoubleIntegral(tk), G(tk), kExact) << "t = " << tk;
+    EXPECT_NEAR(drive.DoubleIntegral(tk, &cursor), G(tk), kExact) << "t = " << tk;
+  }
+  // Outside the knots f is held at its end values: G continues as a parabola on each side.
+  const double f_end = f(1.0 + T);
+  const double F_end = -0.5 * T;  // T 4 (1/2 - 1) + 1.5 T
+  EXPECT_NEAR(drive.DoubleIntegral(1.0 + T + 0.5), G(1.0 + T) + 0.5 * F_end + 0.125 * f_end, kExact);
+  EXPECT_NEAR(drive.DoubleIntegral(0.5), 0.125 * f(1.0), kExact);
+}
+
+TEST(DriveFunction, DoubleIntegralOfPiecewiseLinearSumsExactPieces) {
+  // M = 2 on [0, 1] rising to 4 at t = 2: G(1) = 1, G(2) = G(1) + F(1) * 1 + 2/2 + 2/6 = 1 + 2 + 1 + 1/3.
+  Eigen::VectorXd t(3), m(3);
+  t << 0.0, 1.0, 2.0;
+  m << 2.0, 2.0, 4.0;
+  DriveFunction drive;
+  drive.SetPiecewiseLinear(t, m);
+  EXPECT_NEAR(drive.DoubleIntegral(1.0), 1.0, kExact);
+  EXPECT_NEAR(drive.DoubleIntegral(2.0), 4.0 + 1.0 / 3.0, kExact);
+  EXPECT_NEAR(drive.DoubleIntegral(1.5), 1.0 + 2.0 * 0.5 + 0.25 + std::pow(0.5, 3) * 2.0 / 6.0, kExact);
+}
+
 TEST(DriveFunction, RejectsBadKnots) {
   DriveFunction drive;
   Eigen::VectorXd t(3), m(3);

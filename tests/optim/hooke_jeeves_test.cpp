@@ -2,9 +2,7 @@
 // determinism and thread-count independence.
 #include "optim/hooke_jeeves.h"
 
-#include <atomic>
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -37,11 +35,11 @@ TEST(HookeJeeves, FollowsTheDocumentedEvaluationOrder) {
   std::vector<double> seen;
   Problem p;
   p.variables = {testing::Var("x", 0.0, 1.0)};
-  p.objective = [&](const Eigen::VectorXd& x, int, Evaluation* out) {
+  p.SetObjective([&](const Eigen::VectorXd& x, Evaluation* out) {
     seen.push_back(x[0]);
     out->value = (x[0] - 0.3) * (x[0] - 0.3);
     return EvaluationStatus::kSuccess;
-  };
+  });
   HookeJeevesOptions o;
   o.step_tolerance = 0.2;  // stop after two shrinks (0.25 >= 0.2 > 0.125)
   Summary s;
@@ -125,30 +123,60 @@ TEST(HookeJeeves, ParallelPollIsBitIdenticalToSequential) {
   }
 }
 
-TEST(HookeJeeves, ParallelPollUsesDistinctWorkersConcurrently) {
-  Problem p = SeparableQuadratic(4);
-  const Objective inner = p.objective;
-  std::mutex mutex;
-  std::vector<int> active(2, 0);
-  std::atomic<bool> clash{false};
-  std::atomic<int> max_worker{0};
-  p.objective = [&](const Eigen::VectorXd& x, int worker, Evaluation* out) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (worker < 0 || worker > 1 || active[worker]++ != 0) clash = true;
-      max_worker = std::max(max_worker.load(), worker);
-    }
-    const EvaluationStatus st = inner(x, worker, out);
-    std::lock_guard<std::mutex> lock(mutex);
-    --active[worker];
-    return st;
-  };
-  HookeJeevesOptions o = Tight(500);
+TEST(HookeJeeves, ParallelPollNeverSharesAnEvaluator) {
+  // threads = 2: the run makes its own pool of two evaluators and evaluates the speculative window
+  // on both at once, each evaluator on one thread at a time.
+  testing::EvaluatorAudit audit;
+  const Problem p = testing::AuditedProblem(4, &audit);
+  HookeJeevesOptions o = Tight(200);
   o.threads = 2;
   Summary s;
   HookeJeeves(o).Minimize(p, Eigen::VectorXd::Zero(4), &s);
-  EXPECT_FALSE(clash);
-  EXPECT_LE(max_worker.load(), 1);  // worker 1 may get no task when the machine is busy
+  EXPECT_FALSE(audit.shared_use) << "two threads used one evaluator at the same time";
+  EXPECT_EQ(audit.made.load(), 2);                  // the pool: one evaluator per thread, no more
+  EXPECT_EQ(audit.max_concurrent.load(), 2);        // the threads really ran concurrently
+  EXPECT_EQ(audit.evaluations.load(), s.evaluations + s.speculative_evaluations);
+  EXPECT_GT(s.speculative_evaluations, 0);
+}
+
+TEST(HookeJeeves, UsesTheGivenEvaluatorsAndChecksThePoolSize) {
+  testing::EvaluatorAudit audit;
+  const Problem p = testing::AuditedProblem(3, &audit);
+  EvaluatorPool pool(p, 3);
+  HookeJeevesOptions o = Tight(100);
+  o.threads = 2;
+  RunControl control;
+  control.evaluators = &pool;
+  control.worker = 1;  // entries 1 and 2
+  Summary s;
+  HookeJeeves(o).Minimize(p, Eigen::VectorXd::Zero(3), control, &s);
+  EXPECT_EQ(audit.made.load(), 3);  // no evaluator made by the run itself
+  EXPECT_FALSE(audit.shared_use);
+  control.worker = 2;  // entries 2 and 3: the pool is one short
+  EXPECT_THAT([&] { HookeJeeves(o).Minimize(p, Eigen::VectorXd::Zero(3), control, &s); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("RunControl::worker = 2 with 2 worker(s) needs evaluators 2..3")));
+  control.allow_threads = false;  // sequential: entry 2 alone is enough
+  HookeJeeves(o).Minimize(p, Eigen::VectorXd::Zero(3), control, &s);
+  EXPECT_TRUE(s.has_solution);
+}
+
+TEST(HookeJeeves, EvaluatorScratchGivesTheSameResultForOneAndTwoThreads) {
+  // Per-evaluator mutable scratch is safe because each thread has its own evaluator: the results
+  // equal the stateless objective's bit for bit, whatever the thread count.
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(6, 0.9);
+  Summary reference;
+  HookeJeeves(Tight(400)).Minimize(SeparableQuadratic(6), x0, &reference);
+  for (const int threads : {1, 2}) {
+    HookeJeevesOptions o = Tight(400);
+    o.threads = threads;
+    Summary s;
+    HookeJeeves(o).Minimize(testing::ScratchProblem(6), x0, &s);
+    EXPECT_EQ(s.best_x, reference.best_x) << "threads " << threads;
+    EXPECT_EQ(s.best_value, reference.best_value) << "threads " << threads;
+    EXPECT_EQ(s.evaluations, reference.evaluations) << "threads " << threads;
+    EXPECT_EQ(s.history.size(), reference.history.size()) << "threads " << threads;
+  }
 }
 
 TEST(HookeJeeves, RespectsTheEvaluationBudgetExactly) {
@@ -169,14 +197,14 @@ TEST(HookeJeeves, FailedEvaluationsNeverWin) {
   // a huge negative value with kFailure: the search must end at (0.5, 0) with Omega = 0.25.
   Problem p;
   p.variables = {testing::Var("x", -1.0, 1.0), testing::Var("y", -1.0, 1.0)};
-  p.objective = [](const Eigen::VectorXd& x, int, Evaluation* out) {
+  p.SetObjective([](const Eigen::VectorXd& x, Evaluation* out) {
     if (x[0] < 0.5) {
       out->value = -1e9;
       return EvaluationStatus::kFailure;
     }
     out->value = x.squaredNorm();
     return EvaluationStatus::kSuccess;
-  };
+  });
   Summary s;
   HookeJeeves(Tight()).Minimize(p, Eigen::Vector2d(1.0, 0.8), &s);
   EXPECT_TRUE(s.has_solution);
@@ -189,19 +217,19 @@ TEST(HookeJeeves, FailedEvaluationsNeverWin) {
 TEST(HookeJeeves, EscapesAFailedStartAndReportsTotalFailure) {
   Problem p;
   p.variables = {testing::Var("x", -1.0, 1.0)};
-  p.objective = [](const Eigen::VectorXd& x, int, Evaluation* out) {
+  p.SetObjective([](const Eigen::VectorXd& x, Evaluation* out) {
     out->value = x[0] * x[0];
     return x[0] > 0.9 ? EvaluationStatus::kFailure : EvaluationStatus::kSuccess;
-  };
+  });
   Summary s;
   HookeJeeves(Tight()).Minimize(p, Eigen::VectorXd::Constant(1, 1.0), &s);
   EXPECT_TRUE(s.has_solution);
   EXPECT_NEAR(s.best_x[0], 0.0, 1e-6);
 
-  p.objective = [](const Eigen::VectorXd&, int, Evaluation* out) {
+  p.SetObjective([](const Eigen::VectorXd&, Evaluation* out) {
     out->value = std::numeric_limits<double>::quiet_NaN();  // non-finite counts as a failure
     return EvaluationStatus::kSuccess;
-  };
+  });
   HookeJeeves(Tight(100)).Minimize(p, Eigen::VectorXd::Zero(1), &s);
   EXPECT_FALSE(s.has_solution);
   EXPECT_EQ(s.termination, TerminationType::kFailure);

@@ -22,10 +22,10 @@ namespace {
 Problem DoubleWell() {
   Problem p;
   p.variables = {testing::Var("x", -2.0, 2.0), testing::Var("y", -2.0, 2.0)};
-  p.objective = [](const Eigen::VectorXd& x, int, Evaluation* out) {
+  p.SetObjective([](const Eigen::VectorXd& x, Evaluation* out) {
     out->value = std::pow(x[0] * x[0] - 1.0, 2) + 0.3 * x[0] + x[1] * x[1];
     return EvaluationStatus::kSuccess;
-  };
+  });
   return p;
 }
 
@@ -123,15 +123,14 @@ TEST(MultiStart, InfeasibleAndFailedRunsNeverWin) {
 
   // End to end: the start point lies in a region where every evaluation fails (x > 1.5).
   Problem p = DoubleWell();
-  const Objective inner = p.objective;
-  p.objective = [inner](const Eigen::VectorXd& x, int w, Evaluation* out) {
-    inner(x, w, out);
+  p.SetObjective([](const Eigen::VectorXd& x, Evaluation* out) {
+    out->value = std::pow(x[0] * x[0] - 1.0, 2) + 0.3 * x[0] + x[1] * x[1];  // DoubleWell
     if (x[0] > 1.5) {
       out->value = -100.0;
       return EvaluationStatus::kFailure;
     }
     return EvaluationStatus::kSuccess;
-  };
+  });
   MultiStartOptions o;
   o.starts = 4;
   MultiStartSummary s;
@@ -157,6 +156,54 @@ TEST(MultiStart, ReportsProgressSerialisedWithStartIndices) {
   });
   EXPECT_EQ(seen, (std::set<int>{0, 1, 2, 3}));
   EXPECT_GT(calls, 4);
+}
+
+TEST(MultiStart, RunsShareOnePoolWithOneEvaluatorPerThread) {
+  // 5 starts on 2 threads: two runs at a time, each on its thread's evaluator, one pool of 2 for all
+  // runs (even with a minimizer that would use 3 threads on its own).
+  testing::EvaluatorAudit audit;
+  const Problem p = testing::AuditedProblem(3, &audit);
+  MultiStartOptions o;
+  o.starts = 5;
+  o.threads = 2;
+  HookeJeevesOptions hj = Tight();
+  hj.max_evaluations = 60;
+  hj.threads = 3;  // ignored: multi-start runs evaluate sequentially
+  MultiStartSummary s;
+  MultiStart(p, HookeJeeves(hj), Eigen::VectorXd::Zero(3), o, &s);
+  EXPECT_FALSE(audit.shared_use) << "two threads used one evaluator at the same time";
+  EXPECT_EQ(audit.made.load(), 2);
+  EXPECT_EQ(audit.max_concurrent.load(), 2);  // two runs really ran at once
+  EXPECT_EQ(audit.evaluations.load(), s.total_evaluations);
+  EXPECT_EQ(s.total_evaluations, 5 * 60);
+
+  testing::EvaluatorAudit nlopt_audit;
+  MultiStart(testing::AuditedProblem(3, &nlopt_audit), NloptMinimizer(), Eigen::VectorXd::Zero(3), o, &s);
+  EXPECT_FALSE(nlopt_audit.shared_use);
+  EXPECT_EQ(nlopt_audit.made.load(), 2);
+}
+
+TEST(MultiStart, EvaluatorScratchGivesTheSameResultForOneAndTwoThreads) {
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(4, 0.9);
+  MultiStartOptions o;
+  o.starts = 4;
+  o.seed = 11;
+  HookeJeevesOptions hj = Tight();
+  hj.max_evaluations = 300;
+  MultiStartSummary reference;
+  MultiStart(testing::SeparableQuadratic(4), HookeJeeves(hj), x0, o, &reference);  // stateless, 1 thread
+  for (const int threads : {1, 2}) {
+    o.threads = threads;
+    MultiStartSummary s;
+    MultiStart(testing::ScratchProblem(4), HookeJeeves(hj), x0, o, &s);
+    EXPECT_EQ(s.best_start, reference.best_start) << "threads " << threads;
+    ASSERT_EQ(s.runs.size(), 4u);
+    for (std::size_t k = 0; k < s.runs.size(); ++k) {
+      EXPECT_EQ(s.runs[k].best_x, reference.runs[k].best_x) << "threads " << threads << ", start " << k;
+      EXPECT_EQ(s.runs[k].best_value, reference.runs[k].best_value) << "threads " << threads << ", start " << k;
+      EXPECT_EQ(s.runs[k].evaluations, reference.runs[k].evaluations) << "threads " << threads << ", start " << k;
+    }
+  }
 }
 
 TEST(MultiStart, RejectsInvalidOptions) {

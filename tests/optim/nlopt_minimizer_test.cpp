@@ -151,10 +151,10 @@ TEST(NloptMinimizer, FailedEvaluationsNeverWin) {
   // As for Hooke-Jeeves: x < 0.5 "diverges" with a tempting value.
   Problem p;
   p.variables = {testing::Var("x", -1.0, 1.0), testing::Var("y", -1.0, 1.0)};
-  p.objective = [](const Eigen::VectorXd& x, int, Evaluation* out) {
+  p.SetObjective([](const Eigen::VectorXd& x, Evaluation* out) {
     out->value = x[0] < 0.5 ? -1e9 : x.squaredNorm();
     return x[0] < 0.5 ? EvaluationStatus::kFailure : EvaluationStatus::kSuccess;
-  };
+  });
   for (const auto algorithm : {NloptAlgorithm::kSbplx, NloptAlgorithm::kNelderMead, NloptAlgorithm::kCobyla}) {
     const Summary s = Solve(algorithm, p, Eigen::Vector2d(1.0, 0.8), 2000);
     EXPECT_TRUE(s.has_solution) << NloptAlgorithmName(algorithm);
@@ -165,9 +165,9 @@ TEST(NloptMinimizer, FailedEvaluationsNeverWin) {
 
 TEST(NloptMinimizer, ObjectiveExceptionsPropagate) {
   Problem p = Rosenbrock();
-  p.objective = [](const Eigen::VectorXd&, int, Evaluation*) -> EvaluationStatus {
+  p.SetObjective([](const Eigen::VectorXd&, Evaluation*) -> EvaluationStatus {
     throw std::runtime_error("model exploded");
-  };
+  });
   Summary s;
   EXPECT_THAT([&] { NloptMinimizer().Minimize(p, Eigen::Vector2d(0.0, 0.0), &s); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("model exploded")));

@@ -1,0 +1,246 @@
+// The boom in its three forms behind PlanarBoomBody: the reduced form (rigid or floating-frame
+// modal boom, MODELS.md 3.2 as written out in docs/onshore-crane.md; templated on the number of
+// modes so that m <= 6 runs on fixed-size Eigen types) and the full form (rfe's planar chain in
+// joint coordinates, O(n) articulated-body recursion).
+#include "crane/boom.h"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "modal/modal_analysis.h"
+#include "rfe/planar_chain.h"
+
+namespace rfekit::crane {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+// Floating-frame modal boom (m = 0: rigid). Kinematics: tip r_T = R(theta) [L, w_T],
+// w_T = psi_T . p. Equations (Schur complement of the identity block):
+//   (J_O + p.p) theta'' + h.p'' = -2 theta' p.p' - g (S_1 cos - sin d.p) + F.dr_T/dtheta
+//   h theta'' + p''             = theta'^2 p - Omega^2 p - C_p p' - g cos d + psi_T F.R[0,1]
+template <int M>
+class ReducedBoom final : public PlanarBoomBody {
+ public:
+  using Vec = Eigen::Matrix<double, M, 1>;
+  using Mat = Eigen::Matrix<double, M, M>;
+
+  ReducedBoom(const BoomModel& model, double gravity)
+      : PlanarBoomBody(model.basis.modes), basis_(&model.basis), g_(gravity) {
+    const modal::ModalBasis& b = model.basis;
+    m_ = b.modes;
+    L_ = b.length;
+    J_O_ = b.J_O;
+    S_1_ = b.S_1;
+    h_ = b.h;
+    d_ = b.d;
+    psi_ = b.psi_tip;
+    omega2_ = b.omega.array().square().matrix();
+    C_ = b.damping;
+    hh_ = h_.squaredNorm();
+    r_p_.resize(m_);
+  }
+
+  void SetState(double theta, double theta_dot, const double* q, const double* q_dot) override {
+    q_ = q;
+    q_dot_ = q_dot;
+    theta_dot_ = theta_dot;
+    const Eigen::Map<const Vec> p(q, m_);
+    const Eigen::Map<const Vec> p_dot(q_dot, m_);
+    cs_ = std::cos(theta);
+    sn_ = std::sin(theta);
+    w_T_ = psi_.dot(p);
+    const double w_T_dot = psi_.dot(p_dot);
+    tip_position_ = Vector2d(cs_ * L_ - sn_ * w_T_, sn_ * L_ + cs_ * w_T_);
+    dT_dtheta_ = Vector2d(-cs_ * w_T_ - sn_ * L_, -sn_ * w_T_ + cs_ * L_);  // R [-w_T, L]
+    e_n_ = Vector2d(-sn_, cs_);                                              // R [0, 1]
+    tip_velocity_ = theta_dot * dT_dtheta_ + w_T_dot * e_n_;
+  }
+
+  double TipDeflection() const override { return w_T_; }
+
+  double Accelerations(const Vector2d& tip_force, double* q_ddot) override {
+    const Eigen::Map<const Vec> p(q_, m_);
+    const Eigen::Map<const Vec> p_dot(q_dot_, m_);
+    const double Q_theta = tip_force.dot(dT_dtheta_);
+    const double Q_n = tip_force.dot(e_n_);
+    const double r_theta =
+        -2.0 * theta_dot_ * p.dot(p_dot) - g_ * (S_1_ * cs_ - sn_ * d_.dot(p)) + Q_theta;
+    r_p_.noalias() = -(C_ * p_dot);
+    r_p_ += (theta_dot_ * theta_dot_) * p - omega2_.cwiseProduct(p) - (g_ * cs_) * d_ + Q_n * psi_;
+    const double theta_ddot = (r_theta - h_.dot(r_p_)) / (J_O_ + p.squaredNorm() - hh_);
+    Eigen::Map<Vec>(q_ddot, m_) = r_p_ - h_ * theta_ddot;
+    return theta_ddot;
+  }
+
+  BoomEnergies Energies() override {
+    const Eigen::Map<const Vec> p(q_, m_);
+    const Eigen::Map<const Vec> p_dot(q_dot_, m_);
+    BoomEnergies e;
+    const double pp = p.squaredNorm();
+    e.kinetic = 0.5 * ((J_O_ + pp) * theta_dot_ * theta_dot_ + 2.0 * theta_dot_ * h_.dot(p_dot) +
+                       p_dot.squaredNorm());
+    e.gravity = g_ * (S_1_ * sn_ + cs_ * d_.dot(p));
+    e.elastic = 0.5 * omega2_.dot(p.cwiseProduct(p));
+    return e;
+  }
+
+  // The static problems work on the basis' dynamic-size vectors (they run once per model).
+  void StaticForces(const std::function<Vector2d(const Vector2d&)>& tip_force_at,
+                    Eigen::Ref<VectorXd> forces) override {
+    const modal::ModalBasis& b = *basis_;
+    const VectorXd p = Eigen::Map<const VectorXd>(q_, m_);
+    const double cp = cs_, sp = sn_;
+    const double w = b.psi_tip.dot(p);
+    const Vector2d tip_force = tip_force_at(Vector2d(cp * L_ - sp * w, sp * L_ + cp * w));
+    forces[0] = -g_ * (b.S_1 * cp - sp * b.d.dot(p)) +
+                tip_force.dot(Vector2d(-cp * w - sp * L_, -sp * w + cp * L_));
+    forces.tail(m_) = -b.omega.array().square().matrix().cwiseProduct(p) - g_ * cp * b.d +
+                      tip_force.dot(Vector2d(-sp, cp)) * b.psi_tip;
+  }
+
+  double DeformationScale() const override { return 1.0; }
+
+ private:
+  const modal::ModalBasis* basis_;
+  double g_;
+  int m_ = 0;
+  double L_ = 0.0, J_O_ = 0.0, S_1_ = 0.0, hh_ = 0.0;
+  Vec h_, d_, psi_, omega2_, r_p_;
+  Mat C_;
+  // State of the last SetState.
+  const double* q_ = nullptr;
+  const double* q_dot_ = nullptr;
+  double theta_dot_ = 0.0, cs_ = 1.0, sn_ = 0.0, w_T_ = 0.0;
+  Vector2d dT_dtheta_ = Vector2d::Zero(), e_n_ = Vector2d::Zero();
+};
+
+// The full RFE chain of rfe/planar_chain.h with q_chain = [theta, phi_1..phi_n] (theta_0 of rfe 0),
+// foot pin at the origin, the crane's force at the tip x = L.
+class FullBoom final : public PlanarBoomBody {
+ public:
+  FullBoom(const BoomModel& model, double gravity)
+      : PlanarBoomBody(model.rfe.ElementCount()),
+        model_(&model.rfe),
+        n_(model.rfe.ElementCount()),
+        ws_(model.rfe),
+        q_(n_ + 1),
+        v_(n_ + 1),
+        qdd_(n_ + 1),
+        gravity_(0.0, -gravity) {
+    tip_[0].x = model_->Length();
+  }
+
+  void SetState(double theta, double theta_dot, const double* q, const double* q_dot) override {
+    q_[0] = theta;
+    v_[0] = theta_dot;
+    q_.tail(n_) = Eigen::Map<const VectorXd>(q, n_);
+    v_.tail(n_) = Eigen::Map<const VectorXd>(q_dot, n_);
+    rfe::ChainKinematics(*model_, Vector2d::Zero(), q_, v_, ws_);
+    tip_position_ = ws_.joint[n_ + 1];  // = ChainPointPosition(x = L)
+    tip_velocity_ = ws_.joint_velocity[n_ + 1];
+  }
+
+  // Transverse tip displacement in the frame of rfe 0 (rotated by theta).
+  double TipDeflection() const override {
+    return -std::sin(q_[0]) * tip_position_.x() + std::cos(q_[0]) * tip_position_.y();
+  }
+
+  double Accelerations(const Vector2d& tip_force, double* q_ddot) override {
+    tip_[0].force = tip_force;
+    // ws_ holds the angles of q_ (from ChainKinematics, or the energy functions on the same q_):
+    // the articulated-body pass reuses their cos and sin.
+    rfe::ChainForwardDynamicsAfterKinematics(*model_, ws_, q_, v_, gravity_, tip_, no_torque_,
+                                             qdd_);
+    Eigen::Map<VectorXd>(q_ddot, n_) = qdd_.tail(n_);
+    return qdd_[0];
+  }
+
+  BoomEnergies Energies() override {
+    BoomEnergies e;
+    // Elastic part alone: the chain's potential without gravity (1/2 sum c_k phi_k^2).
+    e.elastic = rfe::ChainPotentialEnergy(*model_, ws_, Vector2d::Zero(), q_, Vector2d::Zero());
+    e.kinetic = rfe::ChainKineticEnergy(*model_, ws_, q_, v_);
+    e.gravity = rfe::ChainPotentialEnergy(*model_, ws_, Vector2d::Zero(), q_, gravity_) - e.elastic;
+    return e;
+  }
+
+  // The chain's bias at rest is minus the generalised forces: b(q, 0) = -Q.
+  void StaticForces(const std::function<Vector2d(const Vector2d&)>& tip_force_at,
+                    Eigen::Ref<VectorXd> forces) override {
+    v_.setZero();
+    rfe::ChainKinematics(*model_, Vector2d::Zero(), q_, v_, ws_);
+    tip_[0].force = tip_force_at(ws_.joint[n_ + 1]);
+    rfe::ChainBiasForces(*model_, ws_, q_, v_, gravity_, tip_, forces);
+    forces = -forces;
+  }
+
+  double DeformationScale() const override { return 1e-3; }  // rad, a typical sde rotation
+
+ private:
+  const rfe::RfeModel* model_;
+  int n_;
+  rfe::PlanarChainWorkspace ws_;
+  VectorXd q_, v_, qdd_;                 // rad, rad/s, rad/s^2: chain coordinates (n + 1)
+  VectorXd no_torque_;                   // empty: no joint torques beyond the sdes'
+  Vector2d gravity_;                     // m/s^2, (0, -g)
+  std::array<rfe::PointForce, 1> tip_;  // N, the crane's force on the tip
+};
+
+}  // namespace
+
+BoomModel BoomModel::Build(const rfe::BeamSpec& beam, BoomForm form, int modes, int elements) {
+  BoomModel b;
+  b.form = form;
+  rfe::BeamSpec spec = beam;
+  if (elements > 0) {
+    spec.elements = elements;
+    for (rfe::BeamSection& s : spec.sections) s.elements = 0;
+  }
+  b.rfe = rfe::RfeModel::Build(spec);
+  const int n = b.rfe.ElementCount();
+  if (form == BoomForm::kModal && modes > n) {
+    throw std::invalid_argument("modes must be <= the boom's elements (" + std::to_string(n) +
+                                "), got " + std::to_string(modes));
+  }
+  const int m = form == BoomForm::kModal ? modes : 0;
+  b.basis = modal::ComputeModalBasis(b.rfe, m);  // m = 0: J_O and S_1 only
+  if (form == BoomForm::kFull && n > 0) {
+    // Highest frequency of the clamped chain, K v = w^2 M v of the RFE model (dense, once): it
+    // bounds the explicit step (RK4: omega dt < 2.78).
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+        b.rfe.StiffnessMatrix(), b.rfe.MassMatrix(), Eigen::EigenvaluesOnly);
+    b.highest_frequency = std::sqrt(eig.eigenvalues().maxCoeff());
+  } else if (m > 0) {
+    b.highest_frequency = b.basis.omega.maxCoeff();
+  }
+  return b;
+}
+
+int BoomModel::DeformationCount() const {
+  return form == BoomForm::kFull ? rfe.ElementCount() : basis.modes;
+}
+
+int BoomModel::Modes() const { return DeformationCount(); }
+
+std::unique_ptr<PlanarBoomBody> MakePlanarBoomBody(const BoomModel& model, double gravity) {
+  if (model.form == BoomForm::kFull) return std::make_unique<FullBoom>(model, gravity);
+  switch (model.basis.modes) {
+    case 0: return std::make_unique<ReducedBoom<0>>(model, gravity);
+    case 1: return std::make_unique<ReducedBoom<1>>(model, gravity);
+    case 2: return std::make_unique<ReducedBoom<2>>(model, gravity);
+    case 3: return std::make_unique<ReducedBoom<3>>(model, gravity);
+    case 4: return std::make_unique<ReducedBoom<4>>(model, gravity);
+    case 5: return std::make_unique<ReducedBoom<5>>(model, gravity);
+    case 6: return std::make_unique<ReducedBoom<6>>(model, gravity);
+    default: return std::make_unique<ReducedBoom<Eigen::Dynamic>>(model, gravity);
+  }
+}
+
+}  // namespace rfekit::crane

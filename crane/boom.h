@@ -1,0 +1,102 @@
+#pragma once
+// The boom as every crane kind sees it, in any of its forms (DESIGN.md 3, 5; the equations in
+// docs/architecture.md and docs/onshore-crane.md):
+//
+//   BoomModel       constant: the RFE discretisation of the model file's [boom] and, for the
+//                   modal form, its modal basis (m clamped modes with the floating-frame coupling
+//                   constants). One per CraneModel.
+//   PlanarBoomBody  per System (owns its workspace): the boom's kinematics at a configuration
+//                   (the tip: where sheave and ropes act), its forward dynamics under the force the
+//                   crane applies at the tip and gravity, its energies and its static forces.
+//
+// The boom's frame is pinned at the foot, at the origin of the crane's frame, and turned by the
+// angle theta (rad, from the horizontal x axis, counter-clockwise; the onshore luffing angle
+// phi). Its coordinates are theta plus the deformation coordinates: none (rigid), the modal
+// coordinates p_1..p_m (modal), or the relative sde rotations phi_1..phi_n (full). The crane
+// assembly (ropes, drum, load) is written once against this interface and works on every form,
+// which is what makes the verification of a reduced optimum on the full model one call.
+//
+// Planar, gravity along -y, foot fixed: what the onshore crane needs. A moving base (A-frame on
+// a vessel) and the spatial boom (telescopic crane) extend it.
+
+#include <functional>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "crane/crane_model.h"
+#include "modal/modal_basis.h"
+#include "rfe/beam.h"
+#include "rfe/rfe_model.h"
+
+namespace rfekit::crane {
+
+struct BoomModel {
+  // Discretises `spec` (with `elements` > 0 overriding its primary division, re-shared among its
+  // sections) and, for kModal, computes `modes` clamped modes. Throws std::invalid_argument when
+  // modes exceed the elements or the spec is not physical.
+  static BoomModel Build(const rfe::BeamSpec& spec, BoomForm form, int modes, int elements);
+
+  BoomForm form = BoomForm::kRigid;
+  rfe::RfeModel rfe;          // every form: the full form integrates it, the others are built from it
+  modal::ModalBasis basis;    // m modes for kModal; m = 0 (J_O and S_1 only) otherwise
+  double highest_frequency = 0.0;  // rad/s: omega_m (modal), the chain's highest (full), 0 (rigid)
+
+  // Deformation coordinates of the form: 0 (rigid), m (modal), n (full).
+  int DeformationCount() const;
+  // m as reported: 0 (rigid), m (modal), n (full).
+  int Modes() const;
+};
+
+// Energies of the boom alone (J).
+struct BoomEnergies {
+  double kinetic = 0.0;
+  double gravity = 0.0;  // m g y of its mass, foot pin at y = 0
+  double elastic = 0.0;  // sdes or modes
+};
+
+class PlanarBoomBody {
+ public:
+  virtual ~PlanarBoomBody() = default;
+
+  int DeformationCount() const { return deformation_count_; }
+
+  // Sets the configuration (theta in rad, theta_dot in rad/s, deformation coordinates and their
+  // rates: DeformationCount() values each, unused when 0) and computes the tip kinematics.
+  // Allocates nothing.
+  virtual void SetState(double theta, double theta_dot, const double* q, const double* q_dot) = 0;
+  const Eigen::Vector2d& TipPosition() const { return tip_position_; }  // m, crane frame
+  const Eigen::Vector2d& TipVelocity() const { return tip_velocity_; }  // m/s
+  // Transverse tip displacement in the boom frame (m): the boom's deflection at the sheave.
+  virtual double TipDeflection() const = 0;
+
+  // After SetState: the accelerations of a boom whose angle is free (pinned foot), under the force
+  // `tip_force` (N, crane frame) at the tip, gravity and the boom's own elastic and damping
+  // forces. Writes the deformation accelerations to q_ddot and returns theta_ddot (rad/s^2).
+  virtual double Accelerations(const Eigen::Vector2d& tip_force, double* q_ddot) = 0;
+  // After SetState: the boom's energies.
+  virtual BoomEnergies Energies() = 0;
+  // After SetState (rates ignored): the generalised forces at rest [Q_theta, Q_q]
+  // (1 + DeformationCount() values) of gravity, the elastic forces and the force at the tip,
+  // which may depend on where the tip is (a rope to a fixed anchor): tip_force(r_T) is called
+  // with the tip position. Zero at a static equilibrium. For the static problems of the initial
+  // state, not for a right-hand side.
+  virtual void StaticForces(const std::function<Eigen::Vector2d(const Eigen::Vector2d&)>& tip_force,
+                            Eigen::Ref<Eigen::VectorXd> forces) = 0;
+  // Typical size of one deformation coordinate (its unit), for Newton steps and convergence
+  // tests: 1e-3 rad (sde rotations), 1 (modal coordinates, sqrt(kg) m).
+  virtual double DeformationScale() const = 0;
+
+ protected:
+  explicit PlanarBoomBody(int deformation_count) : deformation_count_(deformation_count) {}
+  Eigen::Vector2d tip_position_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d tip_velocity_ = Eigen::Vector2d::Zero();
+
+ private:
+  int deformation_count_ = 0;
+};
+
+// A body of `model`'s form under gravity g (m/s^2, along -y). `model` must outlive it.
+std::unique_ptr<PlanarBoomBody> MakePlanarBoomBody(const BoomModel& model, double gravity);
+
+}  // namespace rfekit::crane

@@ -1,0 +1,145 @@
+// The right-hand side of the onshore crane, written once for every boom form against
+// crane::PlanarBoomBody (docs/onshore-crane.md): the luffing and hoist ropes act at the boom tip,
+// the drum turns under the drive, the load hangs on the rope or rests on the heaving deck.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "crane/onshore/onshore_model.h"
+
+namespace rfekit::crane::onshore {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::VectorXd;
+
+class OnshoreSystem final : public System {
+ public:
+  explicit OnshoreSystem(const OnshoreModel& model)
+      : model_(&model),
+        p_(model.parts()),
+        boom_(MakePlanarBoomBody(model.Boom(), model.parts().g)),
+        nq_(model.CoordinateCount()) {}
+
+  int StateSize() const override { return 2 * nq_; }
+  std::string StateName(int i) const override { return model_->StateName(i); }
+  std::string DomainMessage() const override {
+    return "the hoist rope was wound up completely (l_u <= 0)";
+  }
+  void SetDrives(std::span<const optim::DriveFunction> drives) override {
+    drives_ = drives;
+    cursor_ = 0;
+  }
+  bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
+    return Evaluate(t, x, xdot.data(), nullptr, nullptr);
+  }
+  bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
+    return Evaluate(t, x, nullptr, values.data(), nullptr);
+  }
+  void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
+    Evaluate(t, x, nullptr, nullptr, values.data());
+  }
+
+ private:
+  // Computes what is asked for (null pointers: not asked for). q = [phi, alpha, x_N, y_N, boom
+  // deformation], x = [q, q'].
+  bool Evaluate(double t, Eigen::Ref<const VectorXd> x, double* xdot, double* y, double* e) {
+    const int nq = nq_;
+    boom_->SetState(x[0], x[nq], x.data() + 4, x.data() + nq + 4);
+    const Vector2d& r_T = boom_->TipPosition();
+    const Vector2d& v_T = boom_->TipVelocity();
+    const Vector2d r_N(x[2], x[3]);
+    const Vector2d v_N(x[nq + 2], x[nq + 3]);
+    // Luffing rope P_L - T, hoist rope D -> T -> N, deck (15) and its contact with the load.
+    const LinkState luffing = EvaluateLink(p_.luffing, r_T, v_T);
+    HoistRopeState rope;
+    if (!EvaluateHoistRope(p_.hoist, r_T, v_T, x[1], x[nq + 1], r_N, v_N, &rope)) return false;
+    const double y_d = p_.deck.Position(t);
+    const double y_d_dot = p_.deck.Velocity(t);
+    const ContactForces contact = EvaluateContact(p_.contact, y_d, y_d_dot, r_N, v_N);
+    const Vector2d F_tip = luffing.force + rope.force_on_sheave;
+    const Vector2d F_load = Vector2d(contact.friction, contact.normal) + rope.force_on_load;
+    const double drive =
+        drives_.empty() ? 0.0 : p_.drive_scale * drives_.front().Value(t, &cursor_);
+    const double alpha_ddot = p_.winch.Acceleration(drive, rope.tension, x[nq + 1]);
+
+    if (y != nullptr) {
+      const double alpha_dot = x[nq + 1];
+      y[kPhi] = x[0];
+      y[kPhiDot] = x[nq];
+      y[kAlpha] = x[1];
+      y[kAlphaDot] = alpha_dot;
+      y[kAlphaDdot] = alpha_ddot;
+      y[kXN] = x[2];
+      y[kYN] = x[3];
+      y[kXNDot] = x[nq + 2];
+      y[kYNDot] = x[nq + 3];
+      y[kXT] = r_T.x();
+      y[kYT] = r_T.y();
+      y[kYD] = y_d;
+      y[kYDDot] = y_d_dot;
+      y[kRopeForce] = rope.tension;
+      y[kRopeElongation] = rope.elongation;
+      y[kRopeElongationRate] = rope.elongation_rate;
+      y[kRopeStiffness] = rope.stiffness;
+      y[kRopeUnstretched] = rope.unstretched;
+      y[kElongationRatio] = rope.stiffness * rope.elongation / (p_.m_N * p_.g);
+      y[kRopeSpeed] = p_.winch.radius * alpha_dot;
+      y[kLuffingForce] = luffing.tension;
+      y[kContactForce] = contact.normal;
+      y[kFrictionForce] = contact.friction;
+      y[kTorque] = p_.winch.Torque(drive, rope.tension, alpha_dot);
+      y[kTipDeflection] = boom_->TipDeflection();
+      // Powers for energy balances: of the drive on the drum (M alpha'), of the moving deck on
+      // the contact spring (F_c y_d'), and of the change of the rope stiffness with the paid-out
+      // length (1/2 dl^2 dk_r/dt, dk_r/dt = EA r_b alpha' / l_u^2).
+      y[kDrivePower] = y[kTorque] * alpha_dot;
+      y[kDeckPower] = contact.normal * y_d_dot;
+      y[kRopeStiffnessPower] = rope.elongation > 0.0
+                                   ? 0.5 * rope.elongation * rope.elongation * p_.hoist.EA *
+                                         p_.hoist.drum_radius * alpha_dot /
+                                         (rope.unstretched * rope.unstretched)
+                                   : 0.0;
+    }
+    if (e != nullptr) {
+      // Potentials: gravity (y up, foot pin at the origin), boom elastic, luffing rope
+      // 1/2 k_L max(0, l_L - l_L0)^2, hoist rope 1/2 k_r max(0, dl)^2 with the current k_r,
+      // deck contact 1/2 k_c max(0, y_d - y_N)^2.
+      const BoomEnergies boom = boom_->Energies();
+      e[kKinetic] = boom.kinetic + (0.5 * p_.winch.inertia * x[nq + 1] * x[nq + 1] +
+                                    0.5 * p_.m_N * (x[nq + 2] * x[nq + 2] + x[nq + 3] * x[nq + 3]));
+      e[kGravity] = boom.gravity + p_.m_N * p_.g * x[3];
+      e[kBoomElastic] = boom.elastic;
+      const double sL = std::max(0.0, luffing.length - p_.luffing.unstretched);
+      e[kLuffingRope] = 0.5 * p_.luffing.stiffness * sL * sL;
+      const double dl = std::max(0.0, rope.elongation);
+      e[kHoistRope] = 0.5 * rope.stiffness * dl * dl;
+      const double delta = std::max(0.0, y_d - x[3]);
+      e[kContact] = 0.5 * p_.contact.stiffness * delta * delta;
+    }
+    if (xdot == nullptr) return true;
+    Eigen::Map<VectorXd>(xdot, nq) = x.segment(nq, nq);
+    xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
+    xdot[nq + 1] = alpha_ddot;
+    xdot[nq + 2] = F_load.x() / p_.m_N;
+    xdot[nq + 3] = F_load.y() / p_.m_N - p_.g;
+    return true;
+  }
+
+  const OnshoreModel* model_;
+  const OnshoreModel::Parts& p_;
+  std::unique_ptr<PlanarBoomBody> boom_;
+  int nq_;
+  std::span<const optim::DriveFunction> drives_;
+  int cursor_ = 0;  // interval search hint of the drive function
+};
+
+}  // namespace
+
+std::unique_ptr<System> OnshoreModel::MakeSystem() const {
+  return std::make_unique<OnshoreSystem>(*this);
+}
+
+}  // namespace rfekit::crane::onshore

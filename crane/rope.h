@@ -1,0 +1,93 @@
+#pragma once
+// Ropes every crane shares (DESIGN.md 5; equations in docs/onshore-crane.md): tension-only
+// spring-dampers that never push. Header-only so that they inline into the right-hand sides.
+
+#include <algorithm>
+
+#include <Eigen/Core>
+
+namespace rfekit::crane {
+
+// A tension-only link (rope or tackle) from a fixed anchor to a moving point: force
+// S = max(0, k (l - l0) + b l') along the link when l > l0, else 0 (a slack rope carries nothing).
+struct TensionOnlyLink {
+  Eigen::Vector2d anchor{0.0, 0.0};  // m
+  double stiffness = 0.0;            // N/m, k
+  double damping = 0.0;              // N s/m, b
+  double unstretched = 0.0;          // m, l0
+};
+
+struct LinkState {
+  double length = 0.0;                        // m, l
+  double tension = 0.0;                       // N, S >= 0
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();  // N, on the point (towards the anchor)
+};
+
+inline LinkState EvaluateLink(const TensionOnlyLink& link, const Eigen::Vector2d& point,
+                              const Eigen::Vector2d& velocity) {
+  LinkState s;
+  const Eigen::Vector2d d = link.anchor - point;
+  s.length = d.norm();
+  const Eigen::Vector2d e = d / s.length;
+  const double length_rate = -e.dot(velocity);
+  s.tension = s.length > link.unstretched
+                  ? std::max(0.0, link.stiffness * (s.length - link.unstretched) +
+                                      link.damping * length_rate)
+                  : 0.0;
+  s.force = s.tension * e;
+  return s;
+}
+
+// A single-fall hoist rope from a winch drum over a massless, frictionless sheave to a load
+// (equal tension both sides). Its unstretched length changes with the drum angle alpha,
+// l_u = l_u0 - r_b alpha (alpha > 0 winds in), its stiffness with that length, k_r = EA / l_u,
+// and its damping is proportional, b_r = beta_r k_r: S = max(0, k_r (dl + beta_r dl')) when
+// dl = |D - T| + |N - T| - l_u > 0, else 0.
+struct HoistRope {
+  Eigen::Vector2d drum{0.0, 0.0};  // m, rope departure point D of the drum (fixed)
+  double EA = 0.0;                 // N, E_r A_r
+  double damping_time = 0.0;       // s, beta_r
+  double drum_radius = 0.0;        // m, r_b
+  double unstretched_at_zero = 0.0;  // m, l_u0: l_u at alpha = 0
+  double min_unstretched = 0.0;    // m, below this the rope counts as wound up (domain error)
+};
+
+struct HoistRopeState {
+  double tension = 0.0;          // N, S >= 0
+  double elongation = 0.0;       // m, dl (negative when slack)
+  double elongation_rate = 0.0;  // m/s, dl'
+  double unstretched = 0.0;      // m, l_u
+  double stiffness = 0.0;        // N/m, k_r = EA / l_u
+  Eigen::Vector2d force_on_sheave = Eigen::Vector2d::Zero();  // N, S (e_1 + e_2)
+  Eigen::Vector2d force_on_load = Eigen::Vector2d::Zero();    // N, -S e_2
+};
+
+// Returns false when the rope is (almost) wound up: l_u <= min_unstretched.
+inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& sheave,
+                              const Eigen::Vector2d& sheave_velocity, double alpha,
+                              double alpha_dot, const Eigen::Vector2d& load,
+                              const Eigen::Vector2d& load_velocity, HoistRopeState* s) {
+  const Eigen::Vector2d d1 = rope.drum - sheave;
+  const Eigen::Vector2d d2 = load - sheave;
+  const double l1 = d1.norm();
+  const double l2 = d2.norm();
+  const Eigen::Vector2d e1 = d1 / l1;
+  const Eigen::Vector2d e2 = d2 / l2;
+  const double l_u = rope.unstretched_at_zero - rope.drum_radius * alpha;
+  if (!(l_u > rope.min_unstretched)) return false;
+  const double k_r = rope.EA / l_u;
+  const double dl = l1 + l2 - l_u;
+  const double dl_dot = -e1.dot(sheave_velocity) + e2.dot(load_velocity - sheave_velocity) +
+                        rope.drum_radius * alpha_dot;
+  const double S = dl > 0.0 ? std::max(0.0, k_r * (dl + rope.damping_time * dl_dot)) : 0.0;
+  s->tension = S;
+  s->elongation = dl;
+  s->elongation_rate = dl_dot;
+  s->unstretched = l_u;
+  s->stiffness = k_r;
+  s->force_on_sheave = S * (e1 + e2);
+  s->force_on_load = -S * e2;
+  return true;
+}
+
+}  // namespace rfekit::crane

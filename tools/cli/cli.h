@@ -1,0 +1,53 @@
+#pragma once
+// The `rfekit` command line: one entry per subcommand (DESIGN.md section 7). Each command parses
+// its own options with Boost.Program_options and returns an exit code:
+//   0 success, 1 a run that failed (divergence, solver failure), 2 bad usage or bad input.
+
+#include <functional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rfekit::cli {
+
+inline constexpr int kExitSuccess = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+// Thrown for bad command-line usage (unknown option, wrong type, out-of-range or contradictory
+// options). Mapped to exit code 2; the message names the option.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Thrown when a run fails (divergence, solver failure): exit code 1.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Command {
+  std::string name;     // e.g. "modes"
+  std::string synopsis; // one line for `rfekit --help`
+  // Runs the command on its arguments (the words after the command name).
+  std::function<int(const std::vector<std::string>& args)> run;
+};
+
+// All subcommands, in the order `rfekit --help` lists them.
+const std::vector<Command>& Commands();
+
+// Runs `rfekit ARGS...` (argv without the program name) and returns the exit code; every error is
+// reported on stderr as "rfekit: error: ..." and mapped to its exit code.
+int RunCli(const std::vector<std::string>& args);
+
+// The command implementations (tools/cli/<name>_command.cpp).
+int RunModesCommand(const std::vector<std::string>& args);
+int RunSimulateCommand(const std::vector<std::string>& args);
+int RunOptimizeCommand(const std::vector<std::string>& args);
+int RunVerifyCommand(const std::vector<std::string>& args);
+int RunBenchCommand(const std::vector<std::string>& args);
+int RunReductionCommand(const std::vector<std::string>& args);
+
+}  // namespace rfekit::cli

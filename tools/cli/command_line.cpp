@@ -1,0 +1,190 @@
+#include "tools/cli/command_line.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "tools/cli/cli.h"
+#include "tools/io/input_error.h"
+
+namespace rfekit::cli {
+
+OptionSet& OptionSet::Flag(const std::string& name, const std::string& help) {
+  description_.add_options()(name.c_str(), po::bool_switch(), help.c_str());
+  expected_[name] = "no value";
+  return *this;
+}
+
+OptionSet& OptionSet::Text(const std::string& name, const std::string& help,
+                           std::optional<std::string> fallback) {
+  auto* v = po::value<std::string>();
+  if (fallback) v->default_value(*fallback);
+  description_.add_options()(name.c_str(), v, help.c_str());
+  expected_[name] = "a value";
+  return *this;
+}
+
+OptionSet& OptionSet::Integer(const std::string& name, const std::string& help,
+                              std::optional<int> fallback) {
+  auto* v = po::value<int>();
+  if (fallback) v->default_value(*fallback);
+  description_.add_options()(name.c_str(), v, help.c_str());
+  expected_[name] = "an integer";
+  return *this;
+}
+
+OptionSet& OptionSet::Unsigned(const std::string& name, const std::string& help,
+                               std::uint64_t fallback) {
+  description_.add_options()(name.c_str(), po::value<std::uint64_t>()->default_value(fallback),
+                             help.c_str());
+  expected_[name] = "a non-negative integer";
+  return *this;
+}
+
+OptionSet& OptionSet::Real(const std::string& name, const std::string& unit,
+                           const std::string& help, std::optional<double> fallback) {
+  auto* v = po::value<double>();
+  if (fallback) v->default_value(*fallback);
+  const std::string text = help + (unit == "-" ? "" : " [" + unit + "]");
+  description_.add_options()(name.c_str(), v, text.c_str());
+  expected_[name] = unit == "-" ? "a number" : "a number (" + unit + ")";
+  return *this;
+}
+
+std::string OptionSet::Expected(const std::string& name) const {
+  const auto it = expected_.find(name);
+  return it == expected_.end() ? "a valid value" : it->second;
+}
+
+int ParsedCommandLine::Integer(const std::string& name, int low, int high) const {
+  const int v = vm_[name].as<int>();
+  RequireRange(name, v, low, high);
+  return v;
+}
+
+double ParsedCommandLine::Real(const std::string& name, double low, double high) const {
+  const double v = vm_[name].as<double>();
+  RequireRange(name, v, low, high);
+  return v;
+}
+
+std::string ParsedCommandLine::Choice(const std::string& name,
+                                      const std::vector<std::string>& choices) const {
+  const std::string v = Text(name);
+  for (const auto& c : choices) {
+    if (c == v) return v;
+  }
+  std::string list;
+  for (size_t i = 0; i < choices.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  }
+  throw UsageError("--" + name + " must be " + list + ", got '" + v + "'");
+}
+
+ParsedCommandLine ParseCommandLine(const std::string& command, const std::string& usage,
+                                   const OptionSet& options, const std::vector<std::string>& args,
+                                   const std::string& example) {
+  po::options_description all("options");
+  all.add_options()("help,h", "print this help and exit");
+  all.add(options.description());
+  po::options_description hidden;
+  hidden.add_options()("model", po::value<std::string>(), "model file");
+  po::options_description parse_set;
+  parse_set.add(all).add(hidden);
+  po::positional_options_description positional;
+  positional.add("model", 1);
+
+  ParsedCommandLine parsed;
+  parsed.options_ = &options;
+  // No guessing of abbreviated options: `--thread 2` is an error, not a silent `--threads 2`.
+  const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+  try {
+    po::store(po::command_line_parser(args).options(parse_set).positional(positional).style(style).run(),
+              parsed.vm_);
+    if (parsed.vm_.count("help")) {
+      std::cout << "usage: rfekit " << command << " " << usage << "\n\n" << all << "\n";
+      if (!example.empty()) std::cout << "example:\n  " << example << "\n";
+      parsed.help_printed = true;
+      return parsed;
+    }
+    po::notify(parsed.vm_);
+  } catch (const po::invalid_option_value& e) {
+    std::string name = e.get_option_name();
+    while (!name.empty() && name.front() == '-') name.erase(0, 1);
+    std::string value = e.what();
+    const auto a = value.find("('"), b = value.find("')");
+    value = a != std::string::npos && b != std::string::npos && b > a ? value.substr(a + 2, b - a - 2) : "?";
+    throw UsageError("--" + name + " expects " + options.Expected(name) + ", got '" + value + "'");
+  } catch (const po::error& e) {
+    throw UsageError(e.what());
+  }
+  if (parsed.vm_.count("model")) parsed.model = parsed.vm_["model"].as<std::string>();
+  return parsed;
+}
+
+void RequireRange(const std::string& option, double value, double low, double high) {
+  if (!std::isfinite(value) || value < low || value > high) {
+    std::ostringstream os;
+    os << "--" << option << " must be in [" << low << ", " << high << "], got " << value;
+    throw UsageError(os.str());
+  }
+}
+
+io::LoadedModel LoadCommandModel(const ParsedCommandLine& parsed) {
+  return parsed.model ? io::LoadModel(*parsed.model) : io::LoadBuiltinModel();
+}
+
+std::string ParseVariant(const crane::CraneDefinition& crane, const std::string& text) {
+  const std::vector<std::string> variants = crane.Variants();
+  if (text.empty()) return variants.front();
+  for (const auto& v : variants) {
+    if (v == text) return v;
+  }
+  std::string list;
+  for (size_t i = 0; i < variants.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == variants.size() ? " or " : ", ") + variants[i];
+  }
+  throw UsageError("--variant must be " + list + " for the " + std::string(crane.Kind()) +
+                   " crane, got '" + text + "'");
+}
+
+crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::CraneDefinition& crane,
+                              bool allow_full) {
+  crane::ModelOptions o;
+  const std::string boom = parsed.Text("boom");
+  const int modes = parsed.vm_["modes"].as<int>();
+  if (boom == "rigid") {
+    o.form = crane::BoomForm::kRigid;
+    if (parsed.Given("modes") && modes != 0) {
+      throw UsageError("--boom rigid contradicts --modes " + std::to_string(modes));
+    }
+  } else if (boom == "full" && allow_full) {
+    o.form = crane::BoomForm::kFull;
+    if (parsed.Given("modes")) throw UsageError("--boom full contradicts --modes (it keeps every sde)");
+  } else if (boom == "modal") {
+    RequireRange("modes", modes, 0, 100000);
+    o.form = modes == 0 ? crane::BoomForm::kRigid : crane::BoomForm::kModal;
+    o.modes = modes;
+  } else {
+    throw UsageError(allow_full ? "--boom must be rigid, modal or full, got '" + boom + "'"
+                                : "--boom must be rigid or modal (the full model is used for the "
+                                  "verification), got '" + boom + "'");
+  }
+  if (parsed.Has("elements")) o.elements = parsed.Integer("elements", 1, 100000);
+  if (o.form == crane::BoomForm::kModal && crane.Boom() != nullptr) {
+    const int n = o.elements > 0 ? o.elements : crane.Boom()->elements;
+    if (o.modes > n) {
+      throw UsageError("--modes " + std::to_string(o.modes) + " exceeds the " + std::to_string(n) +
+                       " sdes of the boom");
+    }
+  }
+  return o;
+}
+
+int DefaultThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+}  // namespace rfekit::cli

@@ -1,0 +1,131 @@
+// rfekit optimize [MODEL] [options]: the study — optimise the drive on the reduced model, then
+// replay the optimum on the full RFE model (DESIGN.md 7). With no MODEL it runs the study of the
+// built-in default model: the README's main job.
+#include <cstdio>
+
+#include "optim/minimizer_registry.h"
+#include "tools/cli/cli.h"
+#include "tools/cli/command_line.h"
+#include "tools/cli/progress.h"
+#include "tools/io/drive_input.h"
+#include "tools/io/input_error.h"
+#include "tools/io/output.h"
+#include "tools/io/study_outputs.h"
+#include "tools/study/solve.h"
+
+namespace rfekit::cli {
+
+int RunOptimizeCommand(const std::vector<std::string>& args) {
+  std::string methods;
+  for (const auto& m : optim::MinimizerNames()) methods += (methods.empty() ? "" : ", ") + m;
+  OptionSet options;
+  options.Text("variant", "drive variant of the crane kind (e.g. torque or acceleration; default: "
+                          "the kind's first)", "")
+      .Text("boom", "reduced model to optimise on: rigid or modal", "modal")
+      .Integer("modes", "modal coordinates m (0 = rigid boom)", 3)
+      .Text("method", "optimiser: " + methods, "cobyla")
+      .Integer("starts", "multi-start runs K (start 1 = the model's drive)", 1)
+      .Unsigned("seed", "seed of the multi-start points", 1)
+      .Integer("threads", "worker threads (results do not depend on it)", DefaultThreads())
+      .Integer("max-evaluations", "evaluation budget per start", 600)
+      .Real("initial-step", "-", "initial step of the search as a fraction of each variable's range", 0.1)
+      .Real("penalty-weight", "-", "weight w of the exterior quadratic penalty (docs/optimisation.md)", 100.0)
+      .Integer("elements", "sdes of the RFE boom of every model (the full one verifies)")
+      .Text("drive", "drive CSV to start from instead of the model's initial drive (on the "
+                     "parameterisation's nodes, e.g. an earlier drive.csv)")
+      .Flag("no-rigid", "skip the extra optimisation on the rigid boom (curve II)")
+      .Text("out", "output folder", "out/optimize")
+      .Flag("quiet", "no progress output on stderr");
+  const auto parsed = ParseCommandLine("optimize", "[MODEL] [options]", options, args,
+                                       "rfekit optimize examples/onshore.toml --variant acceleration");
+  if (parsed.help_printed) return kExitSuccess;
+
+  const io::LoadedModel file = LoadCommandModel(parsed);
+  const crane::CraneDefinition& crane = *file.crane;
+  const crane::ModelOptions form = ParseForm(parsed, crane, /*allow_full=*/false);
+  study::StudyOptions study;
+  study.variant = ParseVariant(crane, parsed.Text("variant"));
+  study.boom = form.form;
+  study.modes = form.modes;
+  study.full_elements = form.elements;
+  study.method = parsed.Choice("method", optim::MinimizerNames());
+  study.starts = parsed.Integer("starts", 1, 10000);
+  study.seed = parsed.Unsigned("seed");
+  study.threads = parsed.Integer("threads", 1, 1024);
+  study.max_evaluations = parsed.Integer("max-evaluations", 1, 100000000);
+  study.initial_step = parsed.Real("initial-step", 1e-9, 1.0);
+  study.problem.penalty_weight = parsed.Real("penalty-weight", 1e-6, 1e12);
+  study.optimise_rigid_too = !parsed.Flag("no-rigid");
+  std::string error;
+  if (!study.IsValid(&error)) throw UsageError(error);
+  study::Study problem{file.crane.get(), std::nullopt};
+  std::string start_drive = "initial drive of the model";
+  if (parsed.Has("drive")) {
+    start_drive = parsed.Text("drive");
+    const auto reduced = crane.Build({form.form, form.modes, form.elements, study.variant});
+    const crane::DriveProblem p = crane.Problem(*reduced);
+    const io::DriveCsv csv = io::ReadDriveCsv(start_drive, io::ChannelNames(p.parameterisation));
+    io::CheckDriveMatches(csv, crane.Kind(), study.variant);
+    problem.start = io::DecisionFromCsv(csv, p.parameterisation);
+    if (!problem.start) {
+      throw io::InputError(csv.source, csv.header_line, 1, {},
+                           "a drive on the nodes of the model's drive parameterisation (as "
+                           "drive.csv of rfekit optimize)",
+                           "other nodes");
+    }
+  }
+
+  io::RunProvenance provenance{file.source, file.text,
+                               {{"variant", study.variant},
+                                {"boom", crane::ToString(study.boom)},
+                                {"modes", study.boom == crane::BoomForm::kModal ? study.modes : 0},
+                                {"method", study.method},
+                                {"starts", study.starts},
+                                {"seed", study.seed},
+                                {"threads", study.threads},
+                                {"max_evaluations", study.max_evaluations},
+                                {"initial_step", study.initial_step},
+                                {"penalty_weight", study.problem.penalty_weight},
+                                {"elements", study.full_elements},
+                                {"drive", start_drive},
+                                {"optimise_rigid_too", study.optimise_rigid_too},
+                                {"out", parsed.Text("out")}}};
+  const bool quiet = parsed.Flag("quiet");
+  ProgressLine progress(quiet);
+  study.progress = [&](const std::string& stage, int evaluations, double best) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "%s: %d evaluations, best merit %.5f", stage.c_str(),
+                  evaluations, best);
+    progress.Update(line);
+  };
+  progress.Message("rfekit optimize: model " + file.source + " (" + std::string(crane.Kind()) +
+                   " crane), variant " + study.variant + ", " + study.method + ", " +
+                   std::to_string(study.threads) + " thread(s)");
+  study::StudySummary result;
+  study::Solve(study, problem, &result);
+  progress.Finish();
+  const study::CaseResult& m = result.main;
+  if (m.optimal.name.empty()) throw RunError(result.message);  // nothing to write
+
+  const std::filesystem::path out = parsed.Text("out");
+  for (const auto& w : io::WriteStudyOutputs(result, crane, provenance, out)) {
+    progress.Message("warning: " + w);
+  }
+  if (!quiet) {
+    const std::string& name = m.criteria.objective_name;
+    std::printf("%s initial %.4f -> optimal %.4f on %s (%s, %d evaluations)\n", name.c_str(),
+                m.initial.result.objective, m.optimal.result.objective, m.optimal.model.c_str(),
+                m.optimal.result.feasible ? "feasible" : "INFEASIBLE",
+                m.optimisation.total_evaluations);
+    std::printf("replay on %s: %s %.4f, relative difference %.3f %%, constraints %s\n",
+                m.verification.model.c_str(), name.c_str(), m.verification.result.objective,
+                100.0 * m.relative_difference,
+                m.verification.result.feasible ? "satisfied" : "VIOLATED");
+    std::printf("wall time %.2f s; outputs in %s (report.html, summary.json)\n", result.wall_seconds,
+                out.string().c_str());
+  }
+  if (!result.ok) throw RunError(result.message);
+  return kExitSuccess;
+}
+
+}  // namespace rfekit::cli

@@ -1,0 +1,31 @@
+#pragma once
+// A progress line on stderr for long runs (DESIGN.md 7): rewritten in place at most ten times a
+// second, silenced by --quiet. Thread-safe.
+
+#include <chrono>
+#include <mutex>
+#include <string>
+
+namespace rfekit::cli {
+
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool quiet) : quiet_(quiet) {}
+  ~ProgressLine() { Finish(); }
+
+  // Shows `text` (rate-limited unless `force`).
+  void Update(const std::string& text, bool force = false);
+  // Ends the current line (if any) so that later output starts on a fresh line.
+  void Finish();
+  // Prints a whole message line on stderr (not rate-limited; silenced by quiet).
+  void Message(const std::string& text);
+
+ private:
+  bool quiet_;
+  bool open_ = false;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point last_{};
+  size_t last_width_ = 0;
+};
+
+}  // namespace rfekit::cli

@@ -1,0 +1,136 @@
+// rfekit simulate [MODEL] [options] and rfekit verify MODEL --drive CSV: one simulation of a crane
+// of any kind with a given drive (default: the model's initial drive), writing trajectory.csv and
+// summary.json (DESIGN.md 7).
+#include <chrono>
+#include <cstdio>
+
+#include "crane/simulator.h"
+#include "tools/cli/cli.h"
+#include "tools/cli/command_line.h"
+#include "tools/io/drive_input.h"
+#include "tools/io/output.h"
+#include "tools/io/study_outputs.h"
+#include "tools/study/solve.h"
+
+namespace rfekit::cli {
+namespace {
+
+crane::IntegratorKind ParseIntegrator(const ParsedCommandLine& parsed) {
+  const std::string text = parsed.Choice("integrator", {"default", "rk4", "dopri5", "cvode"});
+  if (text == "rk4") return crane::IntegratorKind::kRk4;
+  if (text == "dopri5") return crane::IntegratorKind::kDormandPrince;
+  if (text == "cvode") return crane::IntegratorKind::kCvode;
+  return crane::IntegratorKind::kDefault;
+}
+
+int RunSimulation(const std::string& command, const std::vector<std::string>& args, bool verify) {
+  OptionSet options;
+  if (!verify) {
+    options.Text("boom", "boom model: rigid, modal or full", "modal")
+        .Integer("modes", "modal coordinates m (--boom modal; 0 = rigid)", 3);
+  }
+  options.Text("variant", "drive variant of the crane kind (e.g. torque or acceleration; "
+                          "default: the kind's first)", "")
+      .Text("drive", verify ? "drive CSV (required): t and one column per drive channel, in the "
+                              "channels' units (written by rfekit optimize as drive.csv)"
+                            : "drive CSV (t and one column per drive channel); default: the "
+                              "model's initial drive")
+      .Integer("elements", "sdes of the RFE boom (overrides the model's)")
+      .Real("dt", "s", "RK4 step (default: the model's integration.dt)")
+      .Text("integrator", "default (RK4 for reduced, CVODE for full), rk4, dopri5 or cvode", "default")
+      .Text("out", "output folder", "out/" + command)
+      .Flag("quiet", "no summary line on stdout");
+  const auto parsed = ParseCommandLine(
+      command, verify ? "MODEL --drive CSV [options]" : "[MODEL] [options]", options, args,
+      verify ? "rfekit verify examples/onshore.toml --drive out/optimize/drive.csv"
+             : "rfekit simulate examples/onshore.toml --boom full --variant acceleration");
+  if (parsed.help_printed) return kExitSuccess;
+  if (verify && !parsed.model) throw UsageError("MODEL is required");
+  if (verify && !parsed.Has("drive")) throw UsageError("--drive CSV is required");
+  crane::SimulationOptions simulation;
+  simulation.integrator = ParseIntegrator(parsed);
+  if (parsed.Has("dt")) simulation.dt = parsed.Real("dt", 1e-7, 0.1);
+  std::string error;
+  if (!simulation.IsValid(&error)) throw UsageError(error);
+
+  const io::LoadedModel file = LoadCommandModel(parsed);
+  const crane::CraneDefinition& crane = *file.crane;
+  crane::ModelOptions form;
+  if (verify) {
+    form.form = crane::BoomForm::kFull;
+    if (parsed.Has("elements")) form.elements = parsed.Integer("elements", 1, 100000);
+  } else {
+    form = ParseForm(parsed, crane, /*allow_full=*/true);
+  }
+  form.variant = ParseVariant(crane, parsed.Text("variant"));
+
+  const auto start = std::chrono::steady_clock::now();
+  const auto model = crane.Build(form);
+  const crane::DriveProblem problem = crane.Problem(*model);
+  std::vector<optim::DriveFunction> drives;
+  std::string drive_source = "initial drive of the model";
+  if (parsed.Has("drive")) {
+    drive_source = parsed.Text("drive");
+    const io::DriveCsv csv =
+        io::ReadDriveCsv(drive_source, io::ChannelNames(problem.parameterisation));
+    io::CheckDriveMatches(csv, crane.Kind(), form.variant);
+    io::CheckCovers(csv, model->StartTime(), problem.criteria.t_end);
+    drives = io::DrivesFromCsv(csv, problem.parameterisation);
+  } else {
+    drives = problem.parameterisation.Build(problem.initial_decision);
+  }
+  // An RK4 step above the stability limit of the model's highest frequency is reported before
+  // integrating (the simulator makes the same test).
+  const bool explicit_rk4 = simulation.integrator == crane::IntegratorKind::kRk4 ||
+                            (simulation.integrator == crane::IntegratorKind::kDefault &&
+                             form.form != crane::BoomForm::kFull);
+  const bool quiet = parsed.Flag("quiet");
+  const double dt = simulation.dt > 0.0 ? simulation.dt : model->DefaultStep();
+  if (explicit_rk4 && !quiet && model->HighestFrequency() * dt > crane::kRk4StabilityLimit) {
+    std::fprintf(stderr,
+                 "warning: RK4 step %g s is above the stability limit %.5g s of the model's "
+                 "highest frequency %.6g rad/s; expect divergence (use --integrator cvode or a "
+                 "smaller --dt)\n",
+                 dt, crane::kRk4StabilityLimit / model->HighestFrequency(), model->HighestFrequency());
+  }
+  const study::StudyRun run =
+      study::SimulateDrives(*model, problem.criteria, std::move(drives), simulation, command, true);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  io::RunProvenance provenance{file.source, file.text,
+                               {{"boom", crane::ToString(form.form)},
+                                {"modes", model->Modes()},
+                                {"variant", form.variant},
+                                {"elements", model->Elements()},
+                                {"integrator", parsed.Text("integrator")},
+                                {"dt", dt}}};
+  const nlohmann::json summary =
+      io::SimulationSummaryJson(run, *model, command, drive_source, provenance, wall);
+
+  // A failed run writes nothing: earlier results in --out stay intact.
+  if (!run.result.ok) throw RunError("simulation failed: " + run.result.integration.message);
+  const std::filesystem::path out = parsed.Text("out");
+  io::WriteFileAtomically(out / "trajectory.csv", io::TrajectoryCsv(run.trajectory));
+  io::WriteJsonAtomically(out / "summary.json", summary);
+  if (!quiet) {
+    for (const auto& w : run.result.warnings) {
+      if (w.find("stability limit") == std::string::npos) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
+    std::printf("%s (%s, %d dof): %s\nwrote %s\n", model->Name().c_str(),
+                run.result.integrator.c_str(), run.result.dof, run.result.BriefReport().c_str(),
+                (out / "summary.json").string().c_str());
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+int RunSimulateCommand(const std::vector<std::string>& args) {
+  return RunSimulation("simulate", args, false);
+}
+
+int RunVerifyCommand(const std::vector<std::string>& args) {
+  return RunSimulation("verify", args, true);
+}
+
+}  // namespace rfekit::cli

@@ -1,0 +1,86 @@
+#include "tools/io/drive_input.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tools/io/input_error.h"
+
+namespace rfekit::io {
+namespace {
+
+// The decision of channel k when the CSV's nodes are the layout's, else nothing.
+std::optional<Eigen::VectorXd> ChannelDecision(const DriveCsv& csv, int k,
+                                               const optim::NodalLayout& layout) {
+  std::vector<double> t, v;
+  csv.Nodes(k, &t, &v);
+  const Eigen::VectorXd nodes = layout.NodeTimes();
+  if (static_cast<Eigen::Index>(t.size()) != nodes.size()) return std::nullopt;
+  const Eigen::Map<const Eigen::VectorXd> tt(t.data(), nodes.size());
+  if ((tt - nodes).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + nodes.cwiseAbs().maxCoeff())) {
+    return std::nullopt;
+  }
+  try {
+    return layout.NodesToDecision(Eigen::Map<const Eigen::VectorXd>(v.data(), nodes.size()));
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // e.g. a steady phase that is not constant: not this layout's nodes
+  }
+}
+
+}  // namespace
+
+void CheckDriveMatches(const DriveCsv& csv, std::string_view kind, std::string_view variant) {
+  if (!csv.kind.empty() && csv.kind != kind) {
+    throw InputError(csv.source, csv.kind_line, 1, "kind",
+                     "a drive of the " + std::string(kind) + " crane",
+                     "a drive of the " + csv.kind + " crane");
+  }
+  if (!csv.variant.empty() && csv.variant != variant) {
+    throw InputError(csv.source, csv.variant_line, 1, "variant",
+                     "a drive of the " + std::string(variant) + " variant (the one asked for)",
+                     "a drive of the " + csv.variant + " variant",
+                     "run with --variant " + csv.variant + ", or give a " + std::string(variant) +
+                         " drive");
+  }
+}
+
+std::vector<std::string> ChannelNames(const optim::DriveParameterisation& p) {
+  std::vector<std::string> names;
+  for (int k = 0; k < p.ChannelCount(); ++k) names.push_back(p.channel(k).name);
+  return names;
+}
+
+std::vector<optim::DriveFunction> DrivesFromCsv(const DriveCsv& csv,
+                                                const optim::DriveParameterisation& p) {
+  std::vector<optim::DriveFunction> drives(static_cast<size_t>(p.ChannelCount()));
+  for (int k = 0; k < p.ChannelCount(); ++k) {
+    const optim::NodalLayout& layout = *p.channel(k).layout;
+    if (const auto decision = ChannelDecision(csv, k, layout)) {
+      drives[static_cast<size_t>(k)] = layout.Build(*decision);
+      continue;
+    }
+    std::vector<double> t, v;
+    csv.Nodes(k, &t, &v);
+    const Eigen::Map<const Eigen::VectorXd> tt(t.data(), static_cast<Eigen::Index>(t.size()));
+    const Eigen::Map<const Eigen::VectorXd> vv(v.data(), static_cast<Eigen::Index>(v.size()));
+    if (layout.Interpolation() == optim::DriveInterpolation::kCubicSpline) {
+      drives[static_cast<size_t>(k)].SetCubicSpline(tt, vv, optim::EndCondition::kNatural,
+                                                    optim::EndCondition::kNatural);
+    } else {
+      drives[static_cast<size_t>(k)].SetPiecewiseLinear(tt, vv);
+    }
+  }
+  return drives;
+}
+
+std::optional<Eigen::VectorXd> DecisionFromCsv(const DriveCsv& csv,
+                                               const optim::DriveParameterisation& p) {
+  Eigen::VectorXd full(p.FullSize());
+  for (int k = 0; k < p.ChannelCount(); ++k) {
+    const auto decision = ChannelDecision(csv, k, *p.channel(k).layout);
+    if (!decision) return std::nullopt;
+    full.segment(p.Offset(k), decision->size()) = *decision;
+  }
+  return full;
+}
+
+}  // namespace rfekit::io

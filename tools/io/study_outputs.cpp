@@ -1,0 +1,488 @@
+#include "tools/io/study_outputs.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "tools/io/drive_csv.h"
+#include "tools/io/input_error.h"
+#include "tools/io/output.h"
+#include "tools/io/plot.h"
+#include "tools/io/report.h"
+
+namespace rfekit::io {
+namespace {
+
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+std::string Fixed(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+nlohmann::json OptimisationJson(const optim::MultiStartSummary& s) {
+  nlohmann::json j;
+  j["method"] = s.best.method;
+  j["termination"] = optim::TerminationTypeName(s.best.termination);
+  j["message"] = s.best.message;
+  j["evaluations"] = s.total_evaluations;
+  j["failed_evaluations"] = s.best.failed_evaluations;
+  j["best_start"] = s.best_start;
+  j["best_merit"] = NumberOrNull(s.best.best_merit);
+  j["max_violation"] = s.best.max_violation;
+  j["wall_seconds"] = s.wall_time;
+  nlohmann::json starts = nlohmann::json::array();
+  for (const auto& run : s.runs) {
+    starts.push_back({{"objective", NumberOrNull(run.best_value)},
+                      {"merit", NumberOrNull(run.best_merit)},
+                      {"feasible", run.feasible},
+                      {"evaluations", run.evaluations},
+                      {"termination", optim::TerminationTypeName(run.termination)}});
+  }
+  j["starts"] = starts;
+  nlohmann::json history = nlohmann::json::array();
+  for (const auto& h : s.best.history) {
+    history.push_back({{"iteration", h.iteration},
+                       {"evaluations", h.evaluations},
+                       {"best_merit", NumberOrNull(h.best_merit)},
+                       {"best_value", NumberOrNull(h.best_value)},
+                       {"step", NumberOrNull(h.step)}});
+  }
+  j["history"] = history;
+  return j;
+}
+
+// The drives' nodes: per channel its name, unit, node times and the nodal values of each run.
+nlohmann::json DrivesJson(const optim::DriveParameterisation& p,
+                          const std::vector<const study::StudyRun*>& runs) {
+  nlohmann::json list = nlohmann::json::array();
+  for (int k = 0; k < p.ChannelCount(); ++k) {
+    const auto& c = p.channel(k);
+    nlohmann::json j = {{"name", c.name},
+                        {"unit", c.unit},
+                        {"lower", c.lower},
+                        {"upper", c.upper},
+                        {"node_times", ToVector(c.layout->NodeTimes())}};
+    for (const study::StudyRun* run : runs) {
+      if (run->name.empty() || run->decision.size() != p.FullSize()) continue;
+      j["nodes"][run->name] = ToVector(c.layout->DecisionToNodes(p.ChannelDecision(k, run->decision)));
+    }
+    list.push_back(j);
+  }
+  return list;
+}
+
+// A series of one channel of a run's trajectory.
+PlotSeries SeriesOf(const study::StudyRun& run, int channel, const std::string& title,
+                    const std::string& style) {
+  PlotSeries s;
+  s.title = title;
+  s.style = style;
+  s.x = run.trajectory.times();
+  s.y = run.trajectory.Column(channel);
+  return s;
+}
+
+// A horizontal line at a constraint's limit over its window (clipped to the run).
+PlotSeries LimitLine(const crane::ConstraintSpec& c, double t0, double t1) {
+  PlotSeries s;
+  s.title = c.name + (c.bound == crane::Bound::kUpper ? " <= " : " >= ") + FormatNumber(c.limit, 6) +
+            " " + c.unit;
+  s.style = "lines lw 1 dt 3 lc rgb 'red'";
+  const double a = std::isfinite(c.functional.window.begin) ? std::max(t0, c.functional.window.begin) : t0;
+  const double b = std::isfinite(c.functional.window.end) ? std::min(t1, c.functional.window.end) : t1;
+  if (c.functional.statistic == crane::Statistic::kValueAt ||
+      c.functional.statistic == crane::Statistic::kAbsValueAt) {
+    const double at = c.functional.window.end;  // a short tick at the time it applies
+    s.x = {at - 0.02 * (t1 - t0), at + 0.02 * (t1 - t0)};
+  } else {
+    s.x = {a, b};
+  }
+  s.y = {c.limit, c.limit};
+  return s;
+}
+
+}  // namespace
+
+std::string TrajectoryCsv(const crane::Trajectory& trajectory) {
+  const std::vector<int> columns = trajectory.channels().TrajectoryIndices();
+  std::string text = "t";
+  for (const int c : columns) text += "," + trajectory.channels()[c].name;
+  text += '\n';
+  for (int r = 0; r < trajectory.rows(); ++r) {
+    text += FormatDouble(trajectory.time(r));
+    for (const int c : columns) {
+      text += ',';
+      text += FormatDouble(trajectory.value(r, c));
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+nlohmann::json TrajectoryColumnsJson(const crane::ChannelTable& outputs) {
+  nlohmann::json list = nlohmann::json::array();
+  list.push_back({{"name", "t"}, {"unit", "s"}, {"description", "time"}});
+  for (const int c : outputs.TrajectoryIndices()) {
+    list.push_back({{"name", outputs[c].name},
+                    {"unit", outputs[c].unit},
+                    {"description", outputs[c].description}});
+  }
+  return list;
+}
+
+nlohmann::json ConstraintsJson(const std::vector<crane::ConstraintValue>& constraints) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& c : constraints) {
+    list.push_back({{"name", c.name},
+                    {"value", NumberOrNull(c.value)},
+                    {"limit", c.limit},
+                    {"kind", c.upper ? "upper" : "lower"},
+                    {"satisfied", c.satisfied},
+                    {"unit", c.unit}});
+  }
+  return list;
+}
+
+nlohmann::json MetricsJson(const std::vector<crane::MetricValue>& metrics) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& m : metrics) j[m.name] = NumberOrNull(m.value);
+  return j;
+}
+
+nlohmann::json RunJson(const study::StudyRun& run) {
+  const crane::SimulationResult& r = run.result;
+  nlohmann::json j;
+  j["model"] = run.model;
+  j["ok"] = r.ok;
+  j["objective"] = NumberOrNull(r.objective);
+  j["objective_time"] = NumberOrNull(r.objective_time);
+  j["feasible"] = r.feasible;
+  j["constraints"] = ConstraintsJson(r.constraints);
+  j["checks"] = ConstraintsJson(r.checks);
+  for (const auto& m : r.metrics) j[m.name] = NumberOrNull(m.value);
+  j["dof"] = r.dof;
+  j["steps"] = r.steps;
+  j["integrator"] = r.integrator;
+  j["decision"] = ToVector(run.decision);
+  if (!r.ok) j["failure"] = r.integration.message;
+  return j;
+}
+
+std::string DriveCsvOf(const optim::DriveParameterisation& p, const Eigen::VectorXd& decision,
+                       std::string_view kind, std::string_view variant) {
+  std::vector<DriveCsvChannel> channels;
+  for (int k = 0; k < p.ChannelCount(); ++k) {
+    const auto& c = p.channel(k);
+    DriveCsvChannel out;
+    out.name = c.name;
+    out.unit = c.unit;
+    out.t = ToVector(c.layout->NodeTimes());
+    out.value = ToVector(c.layout->DecisionToNodes(p.ChannelDecision(k, decision)));
+    channels.push_back(std::move(out));
+  }
+  return DriveCsvText(kind, variant, channels);
+}
+
+nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenance& provenance) {
+  const study::CaseResult& m = s.main;
+  const auto all_satisfied = [](const crane::SimulationResult& r) { return r.ok && r.feasible; };
+  nlohmann::json j;
+  j["rfekit_version"] = Provenance()["rfekit_version"];
+  j["model"] = provenance.model;
+  j["options"] = provenance.options;
+  j["kind"] = s.kind;
+  j["variant"] = s.variant;
+  j["boom"] = crane::ToString(s.options.boom);
+  j["modes"] = s.options.boom == crane::BoomForm::kModal ? s.options.modes : 0;
+  j["method"] = s.options.method;
+  j["objective_name"] = m.criteria.objective_name;
+  j["objective_description"] = m.criteria.objective_description;
+  j["objective_initial"] = NumberOrNull(m.initial.result.objective);
+  j["objective_optimal"] = NumberOrNull(m.optimal.result.objective);
+  j["evaluations"] = m.optimisation.total_evaluations + s.rigid_optimisation.total_evaluations;
+  j["wall_seconds"] = s.wall_seconds;
+  j["decision"] = ToVector(m.optimal.decision);
+  const optim::DriveParameterisation& p = m.parameterisation;
+  if (p.ChannelCount() > 0) {
+    j["decision_unit"] = p.channel(0).unit;
+    j["decision_node_times"] = ToVector(p.channel(0).layout->NodeTimes());
+  }
+  j["drives"] = DrivesJson(p, {&m.initial, &m.optimal});
+  j["constraints"] = ConstraintsJson(m.optimal.result.constraints);
+  j["feasible"] = all_satisfied(m.optimal.result);
+  j["verification"] = {{"elements", m.full_elements},
+                       {"dof", m.full_dof},
+                       {"objective", NumberOrNull(m.verification.result.objective)},
+                       {"relative_difference", NumberOrNull(m.relative_difference)},
+                       {"constraints_satisfied", all_satisfied(m.verification.result)},
+                       {"constraints", ConstraintsJson(m.verification.result.constraints)},
+                       {"integrator", m.verification.result.integrator},
+                       {"steps", m.verification.result.steps},
+                       {"wall_seconds", m.verify_seconds}};
+  j["reduced_model"] = {{"name", m.optimal.model},
+                        {"dof", m.reduced_dof},
+                        {"frequencies_hz", m.reduced_frequencies_hz}};
+  j["optimisation"] = OptimisationJson(m.optimisation);
+  j["runs"] = {{"initial", RunJson(m.initial)},
+               {"optimal", RunJson(m.optimal)},
+               {"verification", RunJson(m.verification)}};
+  if (!s.rigid_optimal.name.empty()) {
+    j["runs"]["rigid_optimal"] = RunJson(s.rigid_optimal);
+    j["rigid_optimisation"] = OptimisationJson(s.rigid_optimisation);
+  }
+  if (!m.optimal.trajectory.channels().empty()) {
+    j["trajectory_columns"] = TrajectoryColumnsJson(m.optimal.trajectory.channels());
+  }
+  j["timings"] = {{"optimise_seconds", m.optimise_seconds},
+                  {"verify_seconds", m.verify_seconds},
+                  {"wall_seconds", s.wall_seconds}};
+  j["provenance"] = Provenance();
+  return j;
+}
+
+std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
+                                           const crane::CraneDefinition& crane,
+                                           const RunProvenance& provenance,
+                                           const std::filesystem::path& out) {
+  const study::CaseResult& m = s.main;
+  const crane::Criteria& criteria = m.criteria;
+  std::vector<std::string> warnings;
+  EnsureDirectory(out);
+  WriteFileAtomically(out / "initial.csv", TrajectoryCsv(m.initial.trajectory));
+  WriteFileAtomically(out / "optimal.csv", TrajectoryCsv(m.optimal.trajectory));
+  if (!s.rigid_optimal.name.empty()) {
+    WriteFileAtomically(out / "rigid_optimal.csv", TrajectoryCsv(s.rigid_optimal.trajectory));
+  }
+  WriteFileAtomically(out / "verification.csv", TrajectoryCsv(m.verification.trajectory));
+  WriteFileAtomically(out / "drive.csv",
+                      DriveCsvOf(m.parameterisation, m.optimal.decision, s.kind, s.variant));
+
+  // Figures: the drives, the objective's channel, and the kind's own (paper Fig. 4/7 and 5/8
+  // for the onshore crane). The replay on the full model is drawn dashed over curve III.
+  struct Figure {
+    std::string file, caption;
+    PlotSpec spec;
+  };
+  std::vector<Figure> figures;
+  const std::vector<const study::StudyRun*> runs = {&m.initial, &s.rigid_optimal, &m.optimal,
+                                                    &m.verification};
+  const auto label = [](const study::StudyRun& run) {
+    if (run.name == "initial") return "initial, " + run.model;
+    if (run.name == "rigid_optimal") return std::string("optimised on the rigid boom");
+    if (run.name == "optimal") return "optimised on " + run.model;
+    return "replayed on " + run.model;
+  };
+  const auto style = [](const study::StudyRun& run) {
+    return run.name == "verification" ? std::string("lines lw 2 dt 2") : std::string("lines lw 2");
+  };
+  const double t0 = m.optimal.trajectory.empty() ? 0.0 : m.optimal.trajectory.time(0);
+  const double t1 = m.optimal.trajectory.empty() ? criteria.t_end
+                                                 : m.optimal.trajectory.time(m.optimal.trajectory.rows() - 1);
+  const crane::ChannelTable& outputs = crane.Outputs();
+  const optim::DriveParameterisation& p = m.parameterisation;
+  for (int k = 0; k < p.ChannelCount(); ++k) {
+    PlotSpec spec;
+    spec.title = "Drive " + p.channel(k).name + " (" + p.channel(k).unit + ")";
+    spec.x_label = "t [s]";
+    spec.y_label = p.channel(k).name + " [" + p.channel(k).unit + "]";
+    for (const study::StudyRun* run : {&m.initial, &s.rigid_optimal, &m.optimal}) {
+      if (run->name.empty() || run->drives.size() != static_cast<size_t>(p.ChannelCount())) continue;
+      PlotSeries series;
+      series.title = label(*run);
+      for (const double t : run->trajectory.times()) {
+        series.x.push_back(t);
+        series.y.push_back(run->drives[static_cast<size_t>(k)].Value(t));
+      }
+      spec.series.push_back(std::move(series));
+    }
+    const std::string file = p.ChannelCount() == 1 ? "drive.png" : "drive_" + p.channel(k).name + ".png";
+    figures.push_back({file, "Drive function " + p.channel(k).name + ": initial and optimised", spec});
+  }
+  std::vector<crane::FigureSpec> specs = crane.Figures();
+  if (specs.empty() && criteria.objective.statistic != crane::Statistic::kCustom) {
+    specs.push_back({"objective.png", criteria.objective_description, {criteria.objective.channel},
+                     criteria.objective.channel});
+  }
+  for (const crane::FigureSpec& f : specs) {
+    PlotSpec spec;
+    spec.title = f.title;
+    spec.x_label = "t [s]";
+    spec.y_label = f.y_label;
+    const int first = outputs.Index(f.channels.front());
+    for (const study::StudyRun* run : runs) {
+      if (run->name.empty() || run->trajectory.empty()) continue;
+      spec.series.push_back(SeriesOf(*run, first, label(*run), style(*run)));
+    }
+    for (size_t c = 1; c < f.channels.size(); ++c) {
+      if (m.optimal.trajectory.empty()) break;
+      const int ch = outputs.Index(f.channels[c]);
+      spec.series.push_back(
+          SeriesOf(m.optimal, ch, f.channels[c] + " (" + outputs[ch].description + ")",
+                   "lines lw 1 lc rgb 'gray'"));
+    }
+    for (const crane::ConstraintSpec& c : criteria.constraints) {
+      if (c.functional.statistic != crane::Statistic::kCustom &&
+          c.functional.channel == f.channels.front() && c.functional.statistic != crane::Statistic::kAbsValueAt &&
+          c.functional.statistic != crane::Statistic::kMaxAbs) {
+        spec.series.push_back(LimitLine(c, t0, t1));
+      }
+    }
+    figures.push_back({f.file, f.title, spec});
+  }
+  for (const auto& f : figures) {
+    std::string error;
+    if (!RenderPlot(f.spec, out / f.file, &error)) warnings.push_back(f.file + ": " + error);
+  }
+
+  const nlohmann::json summary = StudySummaryJson(s, provenance);
+
+  // report.html
+  Report report;
+  report.title = "rfekit study: " + crane.Title();
+  report.subtitle = "model: " + provenance.model + "; " + s.kind + " crane, " + s.variant +
+                    " variant; optimised on " + m.optimal.model + " with " + s.options.method +
+                    ", verified on " + m.verification.model;
+  {
+    ReportSection section;
+    section.title = "Result";
+    section.text = "The drive was optimised on the reduced model and replayed on the full RFE "
+                   "model (the two-model approach). " +
+                   criteria.objective_name + ": " + criteria.objective_description + ".";
+    ReportTable t;
+    t.header = {"run", "model", criteria.objective_name, "feasible"};
+    for (const auto& metric : criteria.metrics) t.header.push_back(metric.name + " [" + metric.unit + "]");
+    for (const study::StudyRun* run : runs) {
+      if (run->name.empty()) continue;
+      std::vector<std::string> row = {run->name, run->model, Fixed(run->result.objective),
+                                      run->result.ok && run->result.feasible ? "yes" : "no"};
+      for (const auto& metric : criteria.metrics) {
+        row.push_back(Fixed(run->result.MetricOr(metric.name), 4));
+      }
+      t.rows.push_back(row);
+    }
+    section.tables.push_back(t);
+    ReportTable v;
+    v.caption = "Verification on the full model";
+    v.header = {"quantity", "value"};
+    v.rows = {{criteria.objective_name + " reduced / full",
+               Fixed(m.optimal.result.objective) + " / " + Fixed(m.verification.result.objective)},
+              {"relative difference", Fixed(100.0 * m.relative_difference, 3) + " %"},
+              {"constraints satisfied on the full model",
+               m.verification.result.ok && m.verification.result.feasible ? "yes" : "no"},
+              {criteria.objective_name + " optimal / initial",
+               Fixed(m.optimal.result.objective / m.initial.result.objective)}};
+    section.tables.push_back(v);
+    ReportTable c;
+    c.caption = "Constraints at the optimum (reduced model)";
+    c.header = {"constraint", "value", "limit", "unit", "kind", "satisfied"};
+    for (const auto& k : m.optimal.result.constraints) {
+      c.rows.push_back({k.name, Fixed(k.value, 4), Fixed(k.limit, 4), k.unit, k.upper ? "<=" : ">=",
+                        k.satisfied ? "yes" : "no"});
+    }
+    section.tables.push_back(c);
+    for (int k = 0; k < p.ChannelCount(); ++k) {
+      ReportTable d;
+      d.caption = "Nodal values of " + p.channel(k).name + " (" + p.channel(k).unit + ")";
+      d.header = {"node time [s]", "initial", "optimal"};
+      const Eigen::VectorXd times = p.channel(k).layout->NodeTimes();
+      const auto nodes = [&](const study::StudyRun& run) {
+        return run.decision.size() == p.FullSize()
+                   ? p.channel(k).layout->DecisionToNodes(p.ChannelDecision(k, run.decision))
+                   : Eigen::VectorXd::Constant(times.size(), std::nan(""));
+      };
+      const Eigen::VectorXd a = nodes(m.initial), b = nodes(m.optimal);
+      for (Eigen::Index i = 0; i < times.size(); ++i) {
+        d.rows.push_back({Fixed(times[i], 3), Fixed(a[i]), Fixed(b[i])});
+      }
+      section.tables.push_back(d);
+    }
+    report.sections.push_back(section);
+  }
+  {
+    ReportSection section;
+    section.title = "Figures";
+    for (const auto& f : figures) section.figures.push_back({f.caption, out / f.file});
+    report.sections.push_back(section);
+  }
+  {
+    ReportSection section;
+    section.title = "Optimisation";
+    ReportTable t;
+    t.header = {"quantity", "reduced model", "rigid boom (m = 0)"};
+    auto row = [&](const std::string& name, auto get) {
+      t.rows.push_back({name, get(m.optimisation),
+                        s.rigid_optimal.name.empty() ? "-" : get(s.rigid_optimisation)});
+    };
+    row("method", [](const optim::MultiStartSummary& o) { return o.best.method; });
+    row("termination", [](const optim::MultiStartSummary& o) {
+      return std::string(optim::TerminationTypeName(o.best.termination)) + ": " + o.best.message;
+    });
+    row("evaluations", [](const optim::MultiStartSummary& o) { return std::to_string(o.total_evaluations); });
+    row("wall time [s]", [](const optim::MultiStartSummary& o) { return Fixed(o.wall_time, 2); });
+    section.tables.push_back(t);
+    report.sections.push_back(section);
+  }
+  {
+    ReportSection section;
+    section.title = "Provenance";
+    ReportTable t;
+    t.header = {"item", "value"};
+    const auto prov = summary["provenance"];
+    t.rows = {{"rfekit version", prov["rfekit_version"].get<std::string>()},
+              {"model", provenance.model},
+              {"options", provenance.options.dump()},
+              {"machine", prov["machine"].dump()},
+              {"started (UTC)", prov["started_utc"].get<std::string>()},
+              {"wall time [s]", Fixed(s.wall_seconds, 2)},
+              {"optimisation [s]", Fixed(m.optimise_seconds, 2)},
+              {"verification [s]", Fixed(m.verify_seconds, 2)}};
+    section.tables.push_back(t);
+    section.preformatted = provenance.model_text;
+    report.sections.push_back(section);
+  }
+  WriteFileAtomically(out / "report.html", RenderReportHtml(report));
+  // summary.json last: its presence means the study's outputs are complete.
+  WriteJsonAtomically(out / "summary.json", summary);
+  return warnings;
+}
+
+nlohmann::json SimulationSummaryJson(const study::StudyRun& run, const crane::CraneModel& model,
+                                     const std::string& command, const std::string& drive_source,
+                                     const RunProvenance& provenance, double wall_seconds) {
+  const crane::SimulationResult& r = run.result;
+  nlohmann::json summary;
+  summary["rfekit_version"] = Provenance()["rfekit_version"];
+  summary["command"] = command;
+  summary["model"] = provenance.model;
+  summary["kind"] = std::string(model.Kind());
+  summary["variant"] = model.Variant();
+  summary["drive"] = drive_source;
+  summary["options"] = provenance.options;
+  summary["model_name"] = model.Name();
+  summary["ok"] = r.ok;
+  summary["objective"] = NumberOrNull(r.objective);
+  summary["objective_time"] = NumberOrNull(r.objective_time);
+  summary["constraints"] = ConstraintsJson(r.constraints);
+  summary["feasible"] = r.feasible;
+  summary["checks"] = ConstraintsJson(r.checks);
+  for (const auto& m : r.metrics) summary[m.name] = NumberOrNull(m.value);
+  summary["dof"] = r.dof;
+  summary["steps"] = r.steps;
+  summary["rhs_evaluations"] = r.rhs_evaluations;
+  summary["integrator"] = r.integrator;
+  summary["wall_seconds"] = wall_seconds;
+  summary["warnings"] = r.warnings;
+  summary["trajectory_columns"] = TrajectoryColumnsJson(model.Outputs());
+  summary["provenance"] = Provenance();
+  return summary;
+}
+
+}  // namespace rfekit::io

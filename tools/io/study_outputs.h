@@ -1,0 +1,62 @@
+#pragma once
+// Outputs of simulations and studies of any crane kind (DESIGN.md 7): trajectory CSV files,
+// summary.json, drive.csv, plots (gnuplot) and report.html, all written atomically. Columns,
+// units, constraints and metrics come from the kind's channel tables and criteria.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "crane/crane_definition.h"
+#include "crane/simulator.h"
+#include "crane/trajectory.h"
+#include "optim/drive_parameterisation.h"
+#include "tools/study/solve.h"
+
+namespace rfekit::io {
+
+// trajectory CSV text: t and the kind's trajectory channels, one row per output step.
+std::string TrajectoryCsv(const crane::Trajectory& trajectory);
+// [{name, unit, description}] of those columns (t first).
+nlohmann::json TrajectoryColumnsJson(const crane::ChannelTable& outputs);
+
+// [{name, value, limit, kind, satisfied, unit}] for each constraint (or check).
+nlohmann::json ConstraintsJson(const std::vector<crane::ConstraintValue>& constraints);
+// {name: value} of the metrics.
+nlohmann::json MetricsJson(const std::vector<crane::MetricValue>& metrics);
+// One run: model, ok, objective, feasible, constraints, checks, the metrics by name, dof,
+// steps, integrator, decision (and failure when it failed).
+nlohmann::json RunJson(const study::StudyRun& run);
+
+// drive.csv of a full nodal decision: kind, variant, every channel's nodes and unit.
+std::string DriveCsvOf(const optim::DriveParameterisation& p, const Eigen::VectorXd& decision,
+                       std::string_view kind, std::string_view variant);
+
+// Where a run or study was run from: shown in summary.json and the report.
+struct RunProvenance {
+  std::string model;       // file path or "built-in"
+  std::string model_text;  // the model file's text (for the report)
+  nlohmann::json options;  // the effective options
+};
+
+// summary.json of the study (the contract fields of DESIGN.md 7 and more).
+nlohmann::json StudySummaryJson(const study::StudySummary& summary, const RunProvenance& provenance);
+
+// Writes summary.json, drive.csv, initial.csv, optimal.csv, rigid_optimal.csv (when run),
+// verification.csv, the plots and report.html into `out`; summary.json last. Returns the
+// warnings (e.g. a plot that could not be drawn); throws std::runtime_error when a file cannot
+// be written.
+std::vector<std::string> WriteStudyOutputs(const study::StudySummary& summary,
+                                           const crane::CraneDefinition& crane,
+                                           const RunProvenance& provenance,
+                                           const std::filesystem::path& out);
+
+// summary.json of one simulation (`rfekit simulate`, `rfekit verify`): the run's objective,
+// constraints, metrics (by name), dof, steps, integrator, columns, provenance.
+nlohmann::json SimulationSummaryJson(const study::StudyRun& run, const crane::CraneModel& model,
+                                     const std::string& command, const std::string& drive_source,
+                                     const RunProvenance& provenance, double wall_seconds);
+
+}  // namespace rfekit::io

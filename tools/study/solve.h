@@ -1,0 +1,119 @@
+#pragma once
+// The study of any crane kind (DESIGN.md 1, 3; the paper's two-model approach): optimise the
+// drive on the reduced model (m modes, or the rigid boom), then replay the optimum on the full
+// RFE model and compare. A library with no I/O of its own: `rfekit optimize` parses options,
+// calls Solve and writes what it returns; maps of base functions call RunCase per grid node.
+//
+//   study::StudySummary summary;
+//   study::Solve(options, study::Study{&crane}, &summary);   // Ceres' Solve(options, problem, &summary)
+//   if (!summary.ok) ... summary.message
+//
+// RunCase is a pure function of its inputs (the crane definition and the options): a sweep gives
+// the same numbers however its cases are split over threads, processes or machines.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "crane/crane_definition.h"
+#include "crane/simulator.h"
+#include "crane/trajectory.h"
+#include "optim/drive_function.h"
+#include "optim/multi_start.h"
+#include "tools/study/crane_problem.h"
+
+namespace rfekit::study {
+
+struct StudyOptions {
+  std::string variant;                             // drive variant; "" = the kind's default
+  crane::BoomForm boom = crane::BoomForm::kModal;  // the reduced model: kRigid or kModal
+  int modes = 3;                 // m for kModal, >= 1
+  // optim::MinimizerNames(); COBYLA is the default: on the onshore study and its variants it
+  // reaches lower feasible objectives than Hooke-Jeeves in fewer evaluations (docs/optimisation.md).
+  std::string method = "cobyla";
+  int starts = 1;                // multi-start runs, >= 1 (start 0 is the initial drive)
+  std::uint64_t seed = 1;        // of the multi-start points
+  int threads = 1;               // worker threads, >= 1 (results do not depend on it)
+  int max_evaluations = 600;     // per start, >= 1
+  double step_tolerance = 1e-3;  // relative step at which a pattern search stops, (0, 1)
+  double initial_step = 0.1;     // initial step as a fraction of each variable's range, (0, 1]
+  int full_elements = 0;         // sdes of the RFE boom of every form; 0 = the model file's
+  bool verify = true;            // replay the optimum on the full model
+  bool optimise_rigid_too = true;  // Solve: also optimise on m = 0 (the paper's curve II)
+  ProblemOptions problem;          // penalty weight, integrator of the candidates
+  // Progress (called serialised): stage name, evaluations so far, best penalised value.
+  std::function<void(const std::string& stage, int evaluations, double best)> progress;
+
+  // False (with a message naming the field, its value and the rule) when unusable.
+  bool IsValid(std::string* error) const;
+};
+
+// What to solve: a crane definition (its kind, parameters and criteria), and optionally a start
+// drive other than the definition's initial one (a full nodal decision, e.g. from drive.csv).
+struct Study {
+  const crane::CraneDefinition* crane = nullptr;
+  std::optional<Eigen::VectorXd> start;
+};
+
+// One simulated drive, with its trajectory when recorded.
+struct StudyRun {
+  std::string name;          // "initial", "optimal", "rigid_optimal", "verification"
+  std::string model;         // "modal-3", "rigid", "full-20", ...
+  Eigen::VectorXd decision;  // full nodal decision
+  std::vector<optim::DriveFunction> drives;  // one per drive channel
+  crane::SimulationResult result;
+  crane::Trajectory trajectory;  // empty unless recorded
+};
+
+// The outcome of one case: the optimisation on the reduced model and its verification.
+struct CaseResult {
+  bool ok = false;
+  std::string message = "RunCase was not called";  // why not ok
+  std::string variant;
+  optim::DriveParameterisation parameterisation;  // the drives' nodes, units and end conditions
+  crane::Criteria criteria;                       // what was optimised and checked
+  StudyRun initial;       // the start drive on the reduced model
+  StudyRun optimal;       // the optimum on the reduced model
+  StudyRun verification;  // the optimum replayed on the full model (options.verify)
+  optim::MultiStartSummary optimisation;
+  std::vector<std::string> variable_names;
+  int reduced_dof = 0, full_dof = 0, full_elements = 0;
+  std::vector<double> reduced_frequencies_hz;  // the retained clamped boom modes
+  double relative_difference = 0.0;  // |objective full - reduced| / reduced (NaN when not run)
+  double optimise_seconds = 0.0, verify_seconds = 0.0, wall_seconds = 0.0;
+};
+
+// Runs one case. Throws std::invalid_argument for invalid options or a start drive of the wrong
+// size; a failure (a model that cannot be built, a start drive that diverges, an optimisation
+// with no simulable candidate, a replay that diverges) is reported in the result. Trajectories
+// are recorded only when `record_trajectories`.
+CaseResult RunCase(const Study& study, const StudyOptions& options, bool record_trajectories = false);
+
+struct StudySummary {
+  bool ok = false;
+  std::string message = "Solve was not called";
+  StudyOptions options;
+  std::string kind, variant;
+  crane::ChannelTable drive_channels;  // of the variant
+  CaseResult main;            // the reduced model's optimisation and the verification
+  StudyRun rigid_optimal;     // the optimum on the rigid boom (empty name when not run)
+  optim::MultiStartSummary rigid_optimisation;
+  double wall_seconds = 0.0;
+};
+
+// The whole study, trajectories recorded. Throws std::invalid_argument for invalid options.
+void Solve(const StudyOptions& options, const Study& study, StudySummary* summary);
+
+// Simulates `drives` on `model` under `criteria`, recording the trajectory when asked.
+StudyRun SimulateDrives(const crane::CraneModel& model, const crane::Criteria& criteria,
+                        std::vector<optim::DriveFunction> drives,
+                        const crane::SimulationOptions& options, std::string name, bool record);
+
+// The simulation options of a replay on the full model: the integrator it needs.
+crane::SimulationOptions FullModelSimulation(const crane::SimulationOptions& reduced);
+
+}  // namespace rfekit::study
