@@ -37,7 +37,7 @@ struct ModelOptions {
   BoomForm form = BoomForm::kModal;
   int modes = 3;         // m for kModal, >= 1 and <= the boom's elements; ignored otherwise
   int elements = 0;      // > 0 overrides the model file's boom.elements (primary division)
-  std::string variant;   // drive variant of the kind (e.g. "torque"); empty = the kind's default
+  std::string variant{};  // drive variant of the kind (e.g. "torque"); empty = the kind's default
 
   // True when valid; otherwise false and a message naming the field, its value and the rule.
   bool IsValid(std::string* error) const;

@@ -74,7 +74,7 @@ std::string SimulationResult::BriefReport() const {
     os << "simulation failed: " << integration.BriefReport();
     return os.str();
   }
-  os << "objective = " << objective << (feasible ? ", feasible" : ", infeasible");
+  os << objective_name << " = " << objective << (feasible ? ", feasible" : ", infeasible");
   for (const ConstraintValue& c : constraints) {
     os << "; " << c.name << " = " << c.value << (c.upper ? " <= " : " >= ") << c.limit
        << (c.satisfied ? "" : " (violated)");
@@ -197,7 +197,7 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("SimulationOptions: " + error);
   if (static_cast<int>(drives.size()) != model_->Drives().size()) {
-    throw std::invalid_argument("Simulator::Run: " + std::to_string(drives.size()) +
+    throw std::logic_error("Simulator::Run: " + std::to_string(drives.size()) +
                                 " drive functions for the " +
                                 std::to_string(model_->Drives().size()) + " drive channels of " +
                                 std::string(model_->Kind()));
@@ -220,12 +220,12 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
   SimulationResult& r = *result;
   r.ok = false;
   r.objective = r.objective_time = std::numeric_limits<double>::quiet_NaN();
-  r.constraints.clear();
-  r.metrics.clear();
-  r.checks.clear();
+  // The constraint, metric and check lists keep their elements (and their names' storage) from
+  // run to run: filled at the end, emptied only when the run fails.
   r.feasible = r.valid = false;
   r.warnings.clear();
   r.dof = model_->Dof();
+  r.objective_name = criteria_.criteria().objective_name;
   r.integration = rfe::IntegrationSummary();
 
   system_->SetDrives(drives);
@@ -283,6 +283,10 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
     };
     r.feasible = all(r.constraints);
     r.valid = all(r.checks);
+  } else {
+    r.constraints.clear();
+    r.metrics.clear();
+    r.checks.clear();
   }
   r.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

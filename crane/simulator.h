@@ -56,6 +56,7 @@ struct SimulationResult {
   rfe::IntegrationSummary integration;
   std::string integrator;  // "rk4", "cvode_bdf", ...
 
+  std::string objective_name = "objective";  // the criteria's (e.g. "Omega")
   double objective = std::numeric_limits<double>::quiet_NaN();       // the criteria's objective
   double objective_time = std::numeric_limits<double>::quiet_NaN();  // s, where a max is reached
   std::vector<ConstraintValue> constraints;  // in the criteria's order
@@ -74,7 +75,7 @@ struct SimulationResult {
   const MetricValue* Metric(std::string_view name) const;
   // The metric's value, NaN when absent.
   double MetricOr(std::string_view name, double fallback = std::numeric_limits<double>::quiet_NaN()) const;
-  // "objective = 1.2926, feasible; final_height = 0.02 >= 0; ...": one line for logs.
+  // "Omega = 1.2926, feasible; final_height = 0.02 >= 0; ...": one line for logs.
   std::string BriefReport() const;
 };
 
@@ -90,8 +91,9 @@ class Simulator {
   ~Simulator();
 
   // Simulates from the model's initial state at StartTime() to options.t_end with one drive
-  // function per drive channel. Throws std::invalid_argument for invalid options or a wrong
-  // number of drives. Never throws for a diverging run: see result.ok.
+  // function per drive channel. Throws std::invalid_argument for invalid options and
+  // std::logic_error for a wrong number of drives. Never throws for a diverging run: see
+  // result.ok.
   SimulationResult Run(std::span<const optim::DriveFunction> drives,
                        const SimulationOptions& options = SimulationOptions(),
                        TrajectorySink* sink = nullptr);

@@ -183,7 +183,7 @@ ModalBasis ComputeModalBasis(const rfe::RfeModel& model, int m, const ModalOptio
 
 Eigen::VectorXd SdeAngles(const ModalBasis& basis, const Eigen::Ref<const Eigen::VectorXd>& p) {
   if (p.size() != basis.modes) {
-    throw std::invalid_argument("SdeAngles: p has " + std::to_string(p.size()) +
+    throw std::logic_error("SdeAngles: p has " + std::to_string(p.size()) +
                                 " entries, the basis " + std::to_string(basis.modes) + " modes");
   }
   return basis.shapes * p;
@@ -197,7 +197,7 @@ double TransverseDeflection(const rfe::RfeModel& model, const ModalBasis& basis,
 
 double TipDeflection(const ModalBasis& basis, const Eigen::Ref<const Eigen::VectorXd>& p) {
   if (p.size() != basis.modes) {
-    throw std::invalid_argument("TipDeflection: p has " + std::to_string(p.size()) +
+    throw std::logic_error("TipDeflection: p has " + std::to_string(p.size()) +
                                 " entries, the basis " + std::to_string(basis.modes) + " modes");
   }
   return basis.psi_tip.dot(p);

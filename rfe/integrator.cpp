@@ -42,12 +42,14 @@ void CheckIntegrateArguments(const char* integrator, const OdeSystem& system, do
                              double t_end, Eigen::Ref<const Eigen::VectorXd> x) {
   // Built only on error: the success path must not allocate.
   auto who = [integrator] { return std::string(integrator) + "::Integrate: "; };
+  // Sizes are invariants of the caller (std::logic_error); the interval and the initial values
+  // come from a model's data (std::invalid_argument).
   if (system.StateSize() <= 0) {
-    throw std::invalid_argument(
+    throw std::logic_error(
         who() + "system.StateSize() = " + std::to_string(system.StateSize()) + "; expected > 0");
   }
   if (x.size() != system.StateSize()) {
-    throw std::invalid_argument(who() + "x has size " + std::to_string(x.size()) +
+    throw std::logic_error(who() + "x has size " + std::to_string(x.size()) +
                                 " but system.StateSize() = " + std::to_string(system.StateSize()));
   }
   if (!std::isfinite(t0) || !std::isfinite(t_end) || t_end < t0) {

@@ -15,9 +15,11 @@ double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
+// The sizes of the chain algorithms' arguments are the caller's invariants (a model's own state
+// layout), not user input: a mismatch is a programming error (std::logic_error).
 void CheckSize(const char* what, Eigen::Index got, int want) {
   if (got != want) {
-    throw std::invalid_argument(std::string("planar chain: ") + what + " has " +
+    throw std::logic_error(std::string("planar chain: ") + what + " has " +
                                 std::to_string(got) + " entries, expected n + 1 = " +
                                 std::to_string(want));
   }
@@ -126,7 +128,7 @@ Eigen::Vector2d ChainPointVelocity(const RfeModel& model, const PlanarChainWorks
 void ChainPointJacobian(const RfeModel& model, const PlanarChainWorkspace& ws, double x,
                         Eigen::Ref<Eigen::MatrixXd> jacobian) {
   if (jacobian.rows() != 2 || jacobian.cols() != ws.bodies) {
-    throw std::invalid_argument("ChainPointJacobian: jacobian must be 2 x (n + 1)");
+    throw std::logic_error("ChainPointJacobian: jacobian must be 2 x (n + 1)");
   }
   const int i = model.RfeIndexAt(x);
   const Eigen::Vector2d r = ChainPointPosition(model, ws, x);
@@ -306,7 +308,7 @@ void ChainMassMatrix(const RfeModel& model, PlanarChainWorkspace& ws,
                      const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> h) {
   const int nb = ws.bodies;
   if (h.rows() != nb || h.cols() != nb) {
-    throw std::invalid_argument("ChainMassMatrix: h must be (n + 1) x (n + 1)");
+    throw std::logic_error("ChainMassMatrix: h must be (n + 1) x (n + 1)");
   }
   Kinematics(model, Eigen::Vector2d::Zero(), q, nullptr, ws);
   const std::vector<RigidElement>& rfes = model.Rfes();

@@ -1,15 +1,20 @@
 // Behaviour of the onshore crane against closed forms and independent computations
 // (MODELS.md 4.3-4.6). Every trajectory is also checked for validity (rope never pushes, deck
 // never pulls).
-#include "crane/onshore_crane.h"
+#include "crane/onshore/onshore_crane.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "crane/onshore_simulator.h"
+#include "crane/onshore/onshore_model.h"
+#include "crane/simulator.h"
+#include "crane/trajectory.h"
 #include "crane_test_util.h"
 #include "rfe/rk4_integrator.h"
 
@@ -18,15 +23,20 @@ namespace {
 
 using Eigen::Vector2d;
 using Eigen::VectorXd;
+using onshore::OnshoreCraneParams;
+using onshore::OnshoreModel;
+using testing::ConstantDrive;
+using testing::DefaultCriteria;
+using testing::InitialDrives;
 using testing::PhysicallyValid;
 
-const OnshoreCraneOptions kRigid{.form = BoomForm::kRigid};
-const OnshoreCraneOptions kModal3{.form = BoomForm::kModal, .modes = 3};
-const OnshoreCraneOptions kFull20{.form = BoomForm::kFull};
+const ModelOptions kRigid = testing::Rigid();
+const ModelOptions kModal3 = testing::Modal(3);
+const ModelOptions kFull20 = testing::Full();
 
 TEST(OnshoreCrane, CoordinatesAndSizes) {
   const OnshoreCraneParams p;
-  const OnshoreCrane rigid(p, kRigid), modal(p, kModal3), full(p, kFull20);
+  const OnshoreModel rigid(p, kRigid), modal(p, kModal3), full(p, kFull20);
   EXPECT_EQ(rigid.Dof(), 4);
   EXPECT_EQ(modal.Dof(), 7);
   EXPECT_EQ(full.Dof(), 24);
@@ -34,8 +44,11 @@ TEST(OnshoreCrane, CoordinatesAndSizes) {
   EXPECT_EQ(modal.CoordinateNames(),
             (std::vector<std::string>{"phi", "alpha", "x_N", "y_N", "p_1", "p_2", "p_3"}));
   EXPECT_EQ(full.StateName(24 + 4), "phi_1_dot");
-  const OnshoreCrane accel(p, {.form = BoomForm::kModal, .modes = 3,
-                               .variant = DriveVariant::kAcceleration});
+  EXPECT_EQ(rigid.Name(), "rigid");
+  EXPECT_EQ(modal.Name(), "modal-3");
+  EXPECT_EQ(full.Name(), "full-20");
+  EXPECT_EQ(rigid.Variant(), onshore::kTorqueVariant);  // the kind's default
+  const OnshoreModel accel(p, testing::Modal(3, 0, onshore::kAccelerationVariant));
   EXPECT_EQ(accel.Dof(), 6);  // alpha is prescribed
   EXPECT_EQ(accel.StateSize(), 14);
 }
@@ -43,33 +56,34 @@ TEST(OnshoreCrane, CoordinatesAndSizes) {
 TEST(OnshoreCrane, InvalidOptionsAndParametersNameTheField) {
   const OnshoreCraneParams p;
   try {
-    OnshoreCrane c(p, {.form = BoomForm::kModal, .modes = 0});
+    OnshoreModel c(p, testing::Modal(0));
     FAIL() << "modes = 0 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("modes must be >= 1"), std::string::npos) << e.what();
   }
   try {
-    OnshoreCrane c(p, {.form = BoomForm::kModal, .modes = 30});
+    OnshoreModel c(p, testing::Modal(30));
     FAIL() << "modes > elements accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("modes must be <= the boom's elements (20)"),
+    EXPECT_NE(std::string(e.what()).find("modes must be <= the boom's elements (20), got 30"),
               std::string::npos)
         << e.what();
   }
   OnshoreCraneParams bad = p;
   bad.rope.EA = -1.0;
   try {
-    OnshoreCrane c(bad, kRigid);
+    OnshoreModel c(bad, kRigid);
     FAIL() << "negative EA accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("rope.EA must be > 0 N, got -1"), std::string::npos)
         << e.what();
   }
-  const OnshoreCrane crane(p, kRigid);
-  OnshoreSimulator sim(crane);
+  const OnshoreModel crane(p, kRigid);
+  Simulator sim(crane, DefaultCriteria(crane));
+  const std::vector<optim::DriveFunction> zero{ConstantDrive(0.0)};
   SimulationOptions o;
   o.dt = -1e-3;
-  EXPECT_THROW(sim.Run(ConstantDrive(0.0), o), std::invalid_argument);
+  EXPECT_THROW(sim.Run(zero, o), std::invalid_argument);
 }
 
 // MODELS.md 4.3/4.4: the initial state is a static equilibrium; with m = 0 the luffing tension
@@ -83,7 +97,7 @@ TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
   const Vector2d e_L = (p.luffing.anchor - tip).normalized();
   const double S_1 = 8000.0 * 15.0 + 500.0 * 30.0;  // kg m, uniform boom + tip mass
   const double S_L = p.gravity * S_1 * c / e_L.dot(Vector2d(-L * s, L * c));
-  const OnshoreCrane rigid(p, kRigid);
+  const OnshoreModel rigid(p, kRigid);
   constexpr double kRoundOff = 1e-9;  // relative; closed form vs Newton on the same equations
   EXPECT_NEAR(rigid.Equilibrium().luffing_tension, S_L, kRoundOff * S_L);
   EXPECT_NEAR(S_L, 52.1e3, 0.05e3);  // MODELS.md 4.4
@@ -92,10 +106,11 @@ TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
   const double l_u0 = (p.winch.drum - tip).norm() + (tip.y() - y_N);
   EXPECT_NEAR(rigid.Equilibrium().hoist_unstretched, l_u0, 1e-9 * l_u0);
 
-  for (const OnshoreCraneOptions& o : {kRigid, kModal3, kFull20}) {
-    const OnshoreCrane crane(p, o);
-    const ConstantDrive no_torque(0.0);
-    auto system = crane.MakeSystem(no_torque);
+  for (const ModelOptions& o : {kRigid, kModal3, kFull20}) {
+    const OnshoreModel crane(p, o);
+    const std::vector<optim::DriveFunction> no_torque{ConstantDrive(0.0)};
+    auto system = crane.MakeSystem();
+    system->SetDrives(no_torque);
     const VectorXd& x0 = crane.InitialState();
     VectorXd xdot(x0.size());
     ASSERT_TRUE(system->Derivative(p.lift.t_A, x0, xdot));
@@ -103,16 +118,16 @@ TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
     // Accelerations vanish up to the Newton tolerance (residual / inertia ~1e-12).
     constexpr double kStatic = 1e-8;  // 1/s^2
     EXPECT_LT(xdot.tail(nq).lpNorm<Eigen::Infinity>(), kStatic) << ToString(o.form);
-    CraneOutputs out;
-    ASSERT_TRUE(system->Outputs(p.lift.t_A, x0, &out));
-    EXPECT_EQ(out.rope_force, 0.0);
-    EXPECT_NEAR(out.contact_force, p.load.mass * p.gravity, 1e-6);
-    EXPECT_NEAR(out.x_N, out.x_T, 1e-12);
-    EXPECT_NEAR(out.y_N_dot, out.y_d_dot, 1e-12);
+    VectorXd out(onshore::kOutputCount);
+    ASSERT_TRUE(system->Outputs(p.lift.t_A, x0, out));
+    EXPECT_EQ(out[onshore::kRopeForce], 0.0);
+    EXPECT_NEAR(out[onshore::kContactForce], p.load.mass * p.gravity, 1e-6);
+    EXPECT_NEAR(out[onshore::kXN], out[onshore::kXT], 1e-12);
+    EXPECT_NEAR(out[onshore::kYNDot], out[onshore::kYDDot], 1e-12);
   }
   // The boom sags under its weight the same in both forms (m = 3 keeps 99.9 % of the static
   // compliance, MODELS.md 3.2; the modal form also lacks the P-delta effect, ~3 %).
-  const OnshoreCrane modal(p, kModal3), full(p, kFull20);
+  const OnshoreModel modal(p, kModal3), full(p, kFull20);
   EXPECT_GT(modal.Equilibrium().tip_deflection, 0.0);
   EXPECT_NEAR(modal.Equilibrium().tip_deflection, full.Equilibrium().tip_deflection,
               0.05 * std::abs(full.Equilibrium().tip_deflection));
@@ -120,38 +135,40 @@ TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
 
 // Static hang (MODELS.md 4.6): drum locked, no heave, load off the deck at rest: after the
 // damped transients the elongation is m_N g / k_r, i.e. the ratio of (17) is 1.
-void CheckStaticHang(const OnshoreCraneOptions& form) {
+void CheckStaticHang(const ModelOptions& form) {
   OnshoreCraneParams p;
   p.deck.heave_amplitude = 0.0;
   p.luffing.stiffness = 1e9;  // tip nearly fixed: no luffing sway to wait for
   p.luffing.damping = 1e6;
-  OnshoreCraneOptions o = form;
-  o.variant = DriveVariant::kAcceleration;  // alpha'' = 0 from rest: drum locked
-  const OnshoreCrane crane(p, o);
-  const ConstantDrive locked(0.0);
-  OnshoreSimulator sim(crane);
+  ModelOptions o = form;
+  o.variant = onshore::kAccelerationVariant;  // alpha'' = 0 from rest: drum locked
+  const OnshoreModel crane(p, o);
+  const std::vector<optim::DriveFunction> locked{ConstantDrive(0.0)};
+  Simulator sim(crane, DefaultCriteria(crane));
   // Lift the load 0.5 m above the deck and wind the rope so that S = m_N g there.
   VectorXd x = crane.InitialState();
   x[3] += 0.5;
-  CraneOutputs out;
-  ASSERT_TRUE(sim.System().Outputs(0.0, x, &out));
-  const double l_g = out.rope_elongation + out.rope_unstretched;
+  VectorXd out(onshore::kOutputCount);
+  ASSERT_TRUE(sim.system().Outputs(0.0, x, out));
+  const double l_g = out[onshore::kRopeElongation] + out[onshore::kRopeUnstretched];
   const double l_u = l_g * p.rope.EA / (p.rope.EA + p.load.mass * p.gravity);  // k dl = m g
   x[1] = (crane.Equilibrium().hoist_unstretched - l_u) / p.winch.radius;
-  ASSERT_TRUE(sim.System().Outputs(0.0, x, &out));
-  EXPECT_NEAR(out.elongation_ratio, 1.0, 1e-12);
+  ASSERT_TRUE(sim.system().Outputs(0.0, x, out));
+  EXPECT_NEAR(out[onshore::kElongationRatio], 1.0, 1e-12);
 
   // Integrate the hang ourselves from that state (the simulator starts from the crane's x0).
   rfe::Rk4Integrator rk4;
-  auto system = crane.MakeSystem(locked);
+  auto system = crane.MakeSystem();
+  system->SetDrives(locked);
   const auto summary = rk4.Integrate(*system, 0.0, 40.0, x);
   ASSERT_TRUE(summary.IsUsable()) << summary.BriefReport();
-  ASSERT_TRUE(system->Outputs(40.0, x, &out));
+  ASSERT_TRUE(system->Outputs(40.0, x, out));
   // Transients (rope-load 8 rad/s at 4 %, boom modes at 2 %) decay below e^-12 in 40 s.
   constexpr double kSettled = 1e-6;
-  EXPECT_NEAR(out.elongation_ratio, 1.0, kSettled) << ToString(form.form);
-  EXPECT_NEAR(out.rope_elongation, p.load.mass * p.gravity / out.rope_stiffness, 1e-6 * 0.15);
-  EXPECT_EQ(out.contact_force, 0.0);
+  EXPECT_NEAR(out[onshore::kElongationRatio], 1.0, kSettled) << ToString(form.form);
+  EXPECT_NEAR(out[onshore::kRopeElongation],
+              p.load.mass * p.gravity / out[onshore::kRopeStiffness], 1e-6 * 0.15);
+  EXPECT_EQ(out[onshore::kContactForce], 0.0);
 }
 
 TEST(OnshoreCrane, StaticHangElongationIsTheStaticOne) {
@@ -167,25 +184,26 @@ TEST(OnshoreCrane, KinematicLiftOverloadFactorMatchesClosedForm) {
   p.deck.contact_stiffness = 1e9;  // a practically rigid deck: the closed form has a fixed support
   p.luffing.stiffness = 1e9;       // and a fixed tip
   const double v = 0.5;            // m/s, rope speed
-  OnshoreCraneOptions o = kRigid;
-  o.variant = DriveVariant::kAcceleration;
-  const OnshoreCrane crane(p, o);
+  ModelOptions o = kRigid;
+  o.variant = onshore::kAccelerationVariant;
+  const OnshoreModel crane(p, o);
   // Start the drum at constant speed v / r_b: modify the initial state, integrate directly.
   VectorXd x = crane.InitialState();
   x[crane.CoordinateCount() + 1] = v / p.winch.radius;
-  const ConstantDrive no_acceleration(0.0);
-  auto system = crane.MakeSystem(no_acceleration);
+  const std::vector<optim::DriveFunction> no_acceleration{ConstantDrive(0.0)};
+  auto system = crane.MakeSystem();
+  system->SetDrives(no_acceleration);
   struct Max final : rfe::IntegrationObserver {
-    OnshoreSystem* sys;
+    System* sys = nullptr;
+    VectorXd out = VectorXd(onshore::kOutputCount);
     double omega_max = 0.0, k_lift = 0.0, t_lift = -1.0;
     bool OnStep(double t, Eigen::Ref<const VectorXd> x, std::int64_t,
                 const rfe::DenseOutput*) override {
-      CraneOutputs out;
-      sys->Outputs(t, x, &out);
-      omega_max = std::max(omega_max, out.elongation_ratio);
-      if (t_lift < 0.0 && out.contact_force == 0.0) {
+      sys->Outputs(t, x, out);
+      omega_max = std::max(omega_max, out[onshore::kElongationRatio]);
+      if (t_lift < 0.0 && out[onshore::kContactForce] == 0.0) {
         t_lift = t;
-        k_lift = out.rope_stiffness;
+        k_lift = out[onshore::kRopeStiffness];
       }
       return true;
     }
@@ -208,14 +226,14 @@ TEST(OnshoreCrane, KinematicLiftOverloadFactorMatchesClosedForm) {
 TEST(OnshoreCrane, ReferenceValuesOfTheProposedModel) {
   constexpr double kReference = 1e-3;
   const OnshoreCraneParams p;
-  const OnshoreCrane rigid(p, kRigid), modal(p, kModal3);
-  OnshoreSimulator sim_rigid(rigid), sim_modal(modal);
-  const SimulationResult initial = sim_rigid.Run(InitialTorqueDrive(p));
+  const OnshoreModel rigid(p, kRigid), modal(p, kModal3);
+  Simulator sim_rigid(rigid, DefaultCriteria(rigid)), sim_modal(modal, DefaultCriteria(modal));
+  const std::vector<optim::DriveFunction> initial_drive = InitialDrives(rigid);
+  const SimulationResult initial = sim_rigid.Run(initial_drive);
   ASSERT_TRUE(PhysicallyValid(initial));
   EXPECT_NEAR(initial.objective, 1.7089, kReference * 1.7089);
   EXPECT_FALSE(initial.feasible);
-  const PiecewiseLinearDrive opt =
-      LiftDrive(p.lift, testing::ReferenceOptimum(), testing::StaticTorque(p));
+  const std::vector<optim::DriveFunction> opt = testing::LiftDrives(p, testing::ReferenceOptimum());
   const SimulationResult r0 = sim_rigid.Run(opt);
   const SimulationResult r3 = sim_modal.Run(opt);
   ASSERT_TRUE(PhysicallyValid(r0));
@@ -224,9 +242,9 @@ TEST(OnshoreCrane, ReferenceValuesOfTheProposedModel) {
   EXPECT_NEAR(r3.objective, 1.2821, kReference * 1.2821);
   EXPECT_TRUE(r0.feasible) << r0.BriefReport();
   EXPECT_TRUE(r3.feasible) << r3.BriefReport();
-  EXPECT_NEAR(r0.final_height, 0.065, 0.005);  // MODELS.md 4.5: y_N(t_B) = 0.065 m
-  EXPECT_GT(r0.lift_off_time, 0.0);
-  EXPECT_LT(r0.lift_off_time, p.lift.t_R);
+  EXPECT_NEAR(r0.MetricOr("final_height"), 0.065, 0.005);  // MODELS.md 4.5: y_N(t_B) = 0.065 m
+  EXPECT_GT(r0.MetricOr("lift_off_time"), 0.0);
+  EXPECT_LT(r0.MetricOr("lift_off_time"), p.lift.t_R);
   EXPECT_EQ(r0.constraints.size(), 4u);
   EXPECT_EQ(r0.steps, 9000);
 }
@@ -235,60 +253,64 @@ TEST(OnshoreCrane, ReferenceValuesOfTheProposedModel) {
 // trapezoid ends at rest (alpha'(t_B) = 0 exactly), and the torque bounds are checked.
 TEST(OnshoreCrane, AccelerationVariantComputesTheNeededTorque) {
   const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, {.form = BoomForm::kModal, .modes = 3,
-                               .variant = DriveVariant::kAcceleration});
-  OnshoreSimulator sim(crane);
-  const PiecewiseLinearDrive drive = InitialAccelerationDrive(p);
+  const OnshoreModel crane(p, testing::Modal(3, 0, onshore::kAccelerationVariant));
+  Simulator sim(crane, DefaultCriteria(crane));
+  const std::vector<optim::DriveFunction> drive = InitialDrives(crane);
+  ASSERT_EQ(drive.size(), 1u);
   struct Sink final : TrajectorySink {
     double max_error = 0.0;
-    const OnshoreCraneParams* p;
-    const Drive* drive;
-    void OnRow(const CraneOutputs& r) override {
-      const double M = p->winch.inertia * drive->Value(r.t) + r.rope_force * p->winch.radius;
-      max_error = std::max(max_error, std::abs(M - r.torque));
+    const OnshoreCraneParams* p = nullptr;
+    const optim::DriveFunction* drive = nullptr;
+    void OnRow(double t, std::span<const double> row) override {
+      const double M =
+          p->winch.inertia * drive->Value(t) + row[onshore::kRopeForce] * p->winch.radius;
+      max_error = std::max(max_error, std::abs(M - row[onshore::kTorque]));
     }
   } sink;
   sink.p = &p;
-  sink.drive = &drive;
+  sink.drive = &drive[0];
   const SimulationResult r = sim.Run(drive, SimulationOptions(), &sink);
   ASSERT_TRUE(PhysicallyValid(r));
   EXPECT_LT(sink.max_error, 1e-9 * testing::StaticTorque(p));
   // alpha'' piecewise linear, integrated by RK4 exactly (alpha' is a quadratic spline in t).
-  EXPECT_NEAR(r.final_rope_speed, 0.0, 1e-9);
-  EXPECT_GT(r.final_height, p.deck.mean_level);
-  EXPECT_GT(r.max_torque, testing::StaticTorque(p));  // hoisting 10 t needs more than m g r_b
+  EXPECT_NEAR(r.MetricOr("final_rope_speed"), 0.0, 1e-9);
+  EXPECT_GT(r.MetricOr("final_height"), p.deck.mean_level);
+  // hoisting 10 t needs more than m g r_b
+  EXPECT_GT(r.MetricOr("max_torque"), testing::StaticTorque(p));
 }
 
-// Rows every output_dt with the DESIGN.md 7 columns, first at t_A, last at t_B.
-TEST(OnshoreSimulator, TrajectoryRows) {
+// Rows every output_dt with the DESIGN.md 7 columns (t and the output channels marked for the
+// trajectory), first at t_A, last at t_B.
+TEST(Simulator, TrajectoryRows) {
   const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, kRigid);
-  OnshoreSimulator sim(crane);
-  struct Count final : TrajectorySink {
-    std::vector<double> t;
-    void OnRow(const CraneOutputs& r) override { t.push_back(r.t); }
-  } rows;
-  const SimulationResult r = sim.Run(InitialTorqueDrive(p), SimulationOptions(), &rows);
+  const OnshoreModel crane(p, kRigid);
+  Simulator sim(crane, DefaultCriteria(crane));
+  Trajectory trajectory(crane.Outputs());
+  TrajectoryRecorder rows(&trajectory);
+  const SimulationResult r = sim.Run(InitialDrives(crane), SimulationOptions(), &rows);
   ASSERT_TRUE(PhysicallyValid(r));
-  ASSERT_EQ(rows.t.size(), 901u);
-  EXPECT_DOUBLE_EQ(rows.t.front(), 0.0);
-  EXPECT_NEAR(rows.t.back(), 9.0, 1e-12);
-  EXPECT_NEAR(rows.t[100], 1.0, 1e-9);
-  EXPECT_EQ(TrajectoryColumns().size(), 12u);
-  EXPECT_EQ(TrajectoryColumns()[8], "elongation_ratio");
+  ASSERT_EQ(trajectory.rows(), 901);
+  EXPECT_DOUBLE_EQ(trajectory.time(0), 0.0);
+  EXPECT_NEAR(trajectory.time(900), 9.0, 1e-12);
+  EXPECT_NEAR(trajectory.time(100), 1.0, 1e-9);
+  // trajectory.csv: t, then the channels marked for it.
+  const std::vector<int> columns = crane.Outputs().TrajectoryIndices();
+  EXPECT_EQ(1 + columns.size(), 12u);
+  ASSERT_GT(columns.size(), 7u);
+  EXPECT_EQ(crane.Outputs()[columns[7]].name, "elongation_ratio");  // csv column 8
 }
 
 // The full form with RK4 at 1 ms is far above its stability limit (highest sde frequency of the
 // 20-element boom ~7e3 rad/s): the run warns and stops with a divergence status naming the time,
 // step and component; the objective is not a number.
-TEST(OnshoreSimulator, DivergenceIsAStatusNotANumber) {
+TEST(Simulator, DivergenceIsAStatusNotANumber) {
   const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, kFull20);
+  const OnshoreModel crane(p, kFull20);
   EXPECT_GT(crane.HighestBoomFrequency() * p.integration.dt, 2.78);
-  OnshoreSimulator sim(crane);
+  Simulator sim(crane, DefaultCriteria(crane));
   SimulationOptions o;
   o.integrator = IntegratorKind::kRk4;
-  const SimulationResult r = sim.Run(InitialTorqueDrive(p), o);
+  const SimulationResult r = sim.Run(InitialDrives(crane), o);
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("stability limit"), std::string::npos);
   EXPECT_FALSE(r.ok);
@@ -300,17 +322,19 @@ TEST(OnshoreSimulator, DivergenceIsAStatusNotANumber) {
 }
 
 // Reuse across candidates: the same simulator gives the same result twice.
-TEST(OnshoreSimulator, RunsAreRepeatable) {
+TEST(Simulator, RunsAreRepeatable) {
   const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, kModal3);
-  OnshoreSimulator sim(crane);
+  const OnshoreModel crane(p, kModal3);
+  Simulator sim(crane, DefaultCriteria(crane));
+  const std::vector<optim::DriveFunction> initial = InitialDrives(crane);
+  const std::vector<optim::DriveFunction> optimum =
+      testing::LiftDrives(p, testing::ReferenceOptimum());
   SimulationResult a, b;
-  sim.Run(InitialTorqueDrive(p), SimulationOptions(), nullptr, &a);
-  sim.Run(LiftDrive(p.lift, testing::ReferenceOptimum(), testing::StaticTorque(p)),
-          SimulationOptions(), nullptr, &b);
-  sim.Run(InitialTorqueDrive(p), SimulationOptions(), nullptr, &b);
+  sim.Run(initial, SimulationOptions(), nullptr, &a);
+  sim.Run(optimum, SimulationOptions(), nullptr, &b);
+  sim.Run(initial, SimulationOptions(), nullptr, &b);
   EXPECT_EQ(a.objective, b.objective);
-  EXPECT_EQ(a.max_rope_force, b.max_rope_force);
+  EXPECT_EQ(a.MetricOr("max_rope_force"), b.MetricOr("max_rope_force"));
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "crane/onshore_crane.h"
+#include "crane/onshore/onshore_model.h"
+#include "optim/drive_function.h"
 #include "crane_test_util.h"
 
 namespace rfekit::crane {
@@ -21,6 +22,9 @@ namespace {
 
 using Eigen::Vector2d;
 using Eigen::VectorXd;
+using onshore::InitialEquilibrium;
+using onshore::OnshoreCraneParams;
+using onshore::OnshoreModel;
 
 // Central differences with h ~ 1e-6 on energies ~1e6 J: truncation ~h^2 and round-off
 // ~1e-16 * 1e6 / 1e-6 = 1e-4 J/unit against terms of 1e4..1e6: 1e-6 relative is a safe bound.
@@ -33,7 +37,7 @@ struct Energy {
 };
 
 // Common potentials: load gravity, luffing rope, hoist rope (k frozen), deck contact at time t.
-double CommonPotential(const OnshoreCrane& crane, double t, double k_frozen, const VectorXd& q,
+double CommonPotential(const OnshoreModel& crane, double t, double k_frozen, const VectorXd& q,
                        const Vector2d& r_T) {
   const OnshoreCraneParams& p = crane.Params();
   const InitialEquilibrium& eq = crane.Equilibrium();
@@ -55,8 +59,8 @@ double CommonKinetic(const OnshoreCraneParams& p, const VectorXd& v) {
   return 0.5 * p.winch.inertia * v[1] * v[1] + 0.5 * p.load.mass * (v[2] * v[2] + v[3] * v[3]);
 }
 
-Energy ReducedEnergy(const OnshoreCrane& crane, double t, double k_frozen) {
-  const modal::ModalBasis& b = crane.Basis();
+Energy ReducedEnergy(const OnshoreModel& crane, double t, double k_frozen) {
+  const modal::ModalBasis& b = crane.Boom().basis;
   const int m = b.modes;
   const double g = crane.Params().gravity;
   Energy e;
@@ -81,9 +85,9 @@ Energy ReducedEnergy(const OnshoreCrane& crane, double t, double k_frozen) {
 
 // The RFE chain written from scratch: theta_i = phi + sum_{k<=i} phi_k, joint points r_{i+1} =
 // r_i + lambda_i e(theta_i), centroid r_i + a_i e(theta_i).
-Energy FullEnergy(const OnshoreCrane& crane, double t, double k_frozen) {
-  const std::vector<rfe::RigidElement>& rfes = crane.BoomModel().Rfes();
-  const std::vector<rfe::SpringDampingElement>& sdes = crane.BoomModel().Sdes();
+Energy FullEnergy(const OnshoreModel& crane, double t, double k_frozen) {
+  const std::vector<rfe::RigidElement>& rfes = crane.Boom().rfe.Rfes();
+  const std::vector<rfe::SpringDampingElement>& sdes = crane.Boom().rfe.Sdes();
   const int n = static_cast<int>(sdes.size());
   const double g = crane.Params().gravity;
   Energy e;
@@ -121,13 +125,15 @@ Energy FullEnergy(const OnshoreCrane& crane, double t, double k_frozen) {
   return e;
 }
 
-void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& options,
+void CheckLagrange(const OnshoreCraneParams& params, const ModelOptions& options,
                    double deformation_scale) {
-  const OnshoreCrane crane(params, options);
+  const OnshoreModel crane(params, options);
   const int nq = crane.CoordinateCount();
+  // 0.7 m_N g r_b: the torque channel is in units of the static holding torque.
   const double torque = 0.7 * testing::StaticTorque(params);
-  const ConstantDrive drive(torque);
-  auto system = crane.MakeSystem(drive);
+  const std::vector<optim::DriveFunction> drive{testing::ConstantDrive(0.7)};
+  auto system = crane.MakeSystem();
+  system->SetDrives(drive);
   std::mt19937 rng(20240611);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 4; ++trial) {
@@ -140,21 +146,22 @@ void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& 
     // the tolerance.
     for (int k = 0; k < nq; ++k) x[nq + k] = (k < 4 ? 1.0 : 300.0 * deformation_scale) * u(rng);
     // Rope taut (alpha wound in by 0.1 m more) and load pressed 5 mm into the deck.
-    CraneOutputs out;
-    ASSERT_TRUE(system->Outputs(t, x, &out));
-    x[1] += (0.1 - out.rope_elongation) / params.winch.radius;
-    x[3] = out.y_d - 0.005;
+    VectorXd out(onshore::kOutputCount);
+    ASSERT_TRUE(system->Outputs(t, x, out));
+    x[1] += (0.1 - out[onshore::kRopeElongation]) / params.winch.radius;
+    x[3] = out[onshore::kYD] - 0.005;
     x[2] += 0.2 * u(rng);
-    ASSERT_TRUE(system->Outputs(t, x, &out));
-    ASSERT_GT(out.rope_force, 0.0);
-    ASSERT_GT(out.contact_force, 0.0);
-    ASSERT_GT(out.luffing_force, 0.0);
+    ASSERT_TRUE(system->Outputs(t, x, out));
+    ASSERT_GT(out[onshore::kRopeForce], 0.0);
+    ASSERT_GT(out[onshore::kContactForce], 0.0);
+    ASSERT_GT(out[onshore::kLuffingForce], 0.0);
 
     VectorXd xdot(2 * nq);
     ASSERT_TRUE(system->Derivative(t, x, xdot));
     const VectorXd q = x.head(nq), v = x.tail(nq), a = xdot.tail(nq);
-    const Energy e = options.form == BoomForm::kFull ? FullEnergy(crane, t, out.rope_stiffness)
-                                                     : ReducedEnergy(crane, t, out.rope_stiffness);
+    const double k_r = out[onshore::kRopeStiffness];
+    const Energy e = options.form == BoomForm::kFull ? FullEnergy(crane, t, k_r)
+                                                     : ReducedEnergy(crane, t, k_r);
     const auto mass = [&](const VectorXd& qq) {
       Eigen::MatrixXd A(nq, nq);
       for (int i = 0; i < nq; ++i) {
@@ -187,18 +194,18 @@ void CheckLagrange(const OnshoreCraneParams& params, const OnshoreCraneOptions& 
 }
 
 TEST(OnshoreLagrange, RigidBoomEquationsFollowFromTheEnergies) {
-  CheckLagrange(testing::Undamped(OnshoreCraneParams()), {.form = BoomForm::kRigid}, 0.0);
+  CheckLagrange(testing::Undamped(OnshoreCraneParams()), testing::Rigid(), 0.0);
 }
 
 TEST(OnshoreLagrange, ModalBoomEquationsFollowFromTheEnergies) {
-  CheckLagrange(testing::Undamped(OnshoreCraneParams()), {.form = BoomForm::kModal, .modes = 3},
+  CheckLagrange(testing::Undamped(OnshoreCraneParams()), testing::Modal(3),
                 0.3);
 }
 
 TEST(OnshoreLagrange, FullBoomEquationsFollowFromTheEnergies) {
   // Large sde rotations (0.05 rad each): the full model is exact in rotations.
   CheckLagrange(testing::Undamped(OnshoreCraneParams()),
-                {.form = BoomForm::kFull, .elements = 6}, 0.05);
+                testing::Full(6), 0.05);
 }
 
 }  // namespace

@@ -2,12 +2,15 @@
 // model, reduced vs full forms, and step-size convergence (MODELS.md 3.2, 4.2, 6).
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "crane/onshore_crane.h"
-#include "crane/onshore_simulator.h"
+#include "crane/onshore/onshore_crane.h"
+#include "crane/onshore/onshore_model.h"
+#include "crane/simulator.h"
+#include "optim/drive_function.h"
 #include "crane_test_util.h"
 #include "rfe/rk4_integrator.h"
 
@@ -16,62 +19,70 @@ namespace {
 
 using Eigen::Vector2d;
 using Eigen::VectorXd;
+using onshore::OnshoreCraneParams;
+using onshore::OnshoreModel;
+using testing::DefaultCriteria;
+using testing::InitialDrives;
 using testing::PhysicallyValid;
 
 // x augmented with the work integrals of the drive, the deck and the rope-stiffness change,
 // integrated by the same RK4 as the motion (so that the balance has no quadrature error).
 class WorkAugmented final : public rfe::OdeSystem {
  public:
-  explicit WorkAugmented(OnshoreSystem& s) : s_(s), n_(s.StateSize()) {}
+  explicit WorkAugmented(System& s) : s_(s), n_(s.StateSize()), out_(onshore::kOutputCount) {}
   int StateSize() const override { return n_ + 3; }
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
     if (!s_.Derivative(t, x.head(n_), xdot.head(n_))) return false;
-    CraneOutputs o;
-    s_.Outputs(t, x.head(n_), &o);
-    xdot[n_] = o.drive_power;
-    xdot[n_ + 1] = o.deck_power;
-    xdot[n_ + 2] = o.rope_stiffness_power;
+    s_.Outputs(t, x.head(n_), out_);
+    xdot[n_] = out_[onshore::kDrivePower];
+    xdot[n_ + 1] = out_[onshore::kDeckPower];
+    xdot[n_ + 2] = out_[onshore::kRopeStiffnessPower];
     return true;
   }
 
  private:
-  OnshoreSystem& s_;
+  System& s_;
   int n_;
+  VectorXd out_;
 };
 
 // With every damper off: E(t) - E(0) = W_drive + W_deck + W_stiffness over a lift that includes
 // the lift-off (and the contact bouncing of the undamped deck), checked at every step.
-void CheckEnergyBalance(const OnshoreCraneOptions& o, double dt, double t_end) {
+void CheckEnergyBalance(const ModelOptions& o, double dt, double t_end) {
   OnshoreCraneParams p = testing::Undamped(OnshoreCraneParams());
   p.deck.heave_phase = 0.0;  // deck moving up at 0.8 m/s at t_A: slack rope, snatch, lift-off
-  const OnshoreCrane crane(p, o);
-  const PiecewiseLinearDrive drive =
-      o.variant == DriveVariant::kTorque ? InitialTorqueDrive(p) : InitialAccelerationDrive(p);
-  auto system = crane.MakeSystem(drive);
+  const OnshoreModel crane(p, o);
+  // The model's initial drive of its variant (torque list or acceleration trapezoid).
+  const std::vector<optim::DriveFunction> drive = InitialDrives(crane);
+  auto system = crane.MakeSystem();
+  system->SetDrives(drive);
   WorkAugmented augmented(*system);
   const int n = crane.StateSize();
   VectorXd x = VectorXd::Zero(n + 3);
   x.head(n) = crane.InitialState();
-  const double E0 = system->Energies(0.0, x.head(n)).Total();
+  VectorXd energies(onshore::kEnergyCount);
+  system->Energies(0.0, x.head(n), energies);
+  const double E0 = energies.sum();
   struct Balance final : rfe::IntegrationObserver {
-    OnshoreSystem* s;
-    int n;
-    double E0;
+    System* s = nullptr;
+    int n = 0;
+    VectorXd out = VectorXd(onshore::kOutputCount);
+    VectorXd e = VectorXd(onshore::kEnergyCount);
+    double E0 = 0.0;
     bool lifted = false;
     bool valid = true;
     double max_imbalance = 0.0;  // J, max |E(t) - E(0) - W(t)| over the steps
     double min_elastic = 1e300, max_elastic = 0.0;  // J, boom elastic energy range
     bool OnStep(double t, Eigen::Ref<const VectorXd> x, std::int64_t,
                 const rfe::DenseOutput*) override {
-      CraneOutputs out;
-      s->Outputs(t, x.head(n), &out);
-      lifted = lifted || out.contact_force == 0.0;
-      valid = valid && out.rope_force >= 0.0 && out.contact_force >= 0.0;
-      const CraneEnergies e = s->Energies(t, x.head(n));
+      s->Outputs(t, x.head(n), out);
+      lifted = lifted || out[onshore::kContactForce] == 0.0;
+      valid = valid && out[onshore::kRopeForce] >= 0.0 && out[onshore::kContactForce] >= 0.0;
+      s->Energies(t, x.head(n), e);
       max_imbalance =
-          std::max(max_imbalance, std::abs(e.Total() - E0 - (x[n] + x[n + 1] + x[n + 2])));
-      min_elastic = std::min(min_elastic, e.boom_elastic);
-      max_elastic = std::max(max_elastic, e.boom_elastic);
+          std::max(max_imbalance, std::abs(e.sum() - E0 - (x[n] + x[n + 1] + x[n + 2])));
+      min_elastic = std::min(min_elastic, e[onshore::kBoomElastic]);
+      max_elastic = std::max(max_elastic, e[onshore::kBoomElastic]);
       return true;
     }
   } observer;
@@ -82,16 +93,17 @@ void CheckEnergyBalance(const OnshoreCraneOptions& o, double dt, double t_end) {
   ASSERT_TRUE(rk4.Integrate(augmented, 0.0, t_end, x, &observer).IsUsable());
   EXPECT_TRUE(observer.lifted);
   EXPECT_TRUE(observer.valid);
-  const double E1 = system->Energies(t_end, x.head(n)).Total();
+  system->Energies(t_end, x.head(n), energies);
+  const double E1 = energies.sum();
   const double work = x[n] + x[n + 1] + x[n + 2];
   // 1e-6 of the drive's work (MODELS 4.6 / brief); RK4 at this step is far more accurate away
   // from the kinks of the unilateral forces, where the error is O(h^2) per event.
   constexpr double kBalance = 1e-6;
   EXPECT_NEAR(E1 - E0, work, kBalance * std::abs(x[n]))
-      << ToString(o.form) << " " << ToString(o.variant) << ": W_drive = " << x[n]
+      << ToString(o.form) << " " << crane.Variant() << ": W_drive = " << x[n]
       << ", W_deck = " << x[n + 1] << ", W_stiffness = " << x[n + 2];
   EXPECT_LT(observer.max_imbalance, kBalance * std::abs(x[n]))
-      << ToString(o.form) << " " << ToString(o.variant) << ": largest imbalance during the lift";
+      << ToString(o.form) << " " << crane.Variant() << ": largest imbalance during the lift";
   EXPECT_GT(std::abs(x[n]), 1e5);  // the drive did real work
   if (o.form != BoomForm::kRigid) {
     // The boom's elastic energy takes part: it changes by more than the tolerance itself.
@@ -100,22 +112,20 @@ void CheckEnergyBalance(const OnshoreCraneOptions& o, double dt, double t_end) {
 }
 
 TEST(OnshoreVerification, EnergyBalanceRigid) {
-  CheckEnergyBalance({.form = BoomForm::kRigid}, 1e-4, 9.0);
-  CheckEnergyBalance({.form = BoomForm::kRigid, .variant = DriveVariant::kAcceleration}, 1e-4,
-                     9.0);
+  CheckEnergyBalance(testing::Rigid(), 1e-4, 9.0);
+  CheckEnergyBalance(testing::Rigid(onshore::kAccelerationVariant), 1e-4, 9.0);
 }
 
 TEST(OnshoreVerification, EnergyBalanceModal) {
-  CheckEnergyBalance({.form = BoomForm::kModal, .modes = 3}, 1e-4, 9.0);
+  CheckEnergyBalance(testing::Modal(3), 1e-4, 9.0);
 }
 
 // The full RFE form (rfe's planar chain: exact kinematics, sde springs, gravity on every rfe)
 // through the snatch and the lift-off; the undamped 20-element chain's highest frequency is
 // 7.4e3 rad/s, so h omega_max = 0.74 at 0.1 ms (RK4's balance error there: 2e-9 of W_drive).
 TEST(OnshoreVerification, EnergyBalanceFull) {
-  CheckEnergyBalance({.form = BoomForm::kFull, .elements = 20}, 1e-4, 9.0);
-  CheckEnergyBalance(
-      {.form = BoomForm::kFull, .variant = DriveVariant::kAcceleration, .elements = 8}, 1e-4, 9.0);
+  CheckEnergyBalance(testing::Full(20), 1e-4, 9.0);
+  CheckEnergyBalance(testing::Full(8, onshore::kAccelerationVariant), 1e-4, 9.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -226,11 +236,12 @@ struct IndependentRigidCrane {
 
 TEST(OnshoreVerification, RigidFormMatchesAnIndependentRigidModel) {
   const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, {.form = BoomForm::kRigid});
-  OnshoreSimulator sim(crane);
+  const OnshoreModel crane(p, testing::Rigid());
+  Simulator sim(crane, DefaultCriteria(crane));
   for (const std::vector<double>& decision :
        {p.torque_drive.initial, testing::ReferenceOptimum()}) {
-    const SimulationResult r = sim.Run(LiftDrive(p.lift, decision, testing::StaticTorque(p)));
+    const std::vector<optim::DriveFunction> drive = testing::LiftDrives(p, decision);
+    const SimulationResult r = sim.Run(drive);
     ASSERT_TRUE(PhysicallyValid(r));
     const double independent = IndependentRigidCrane(p, decision).Omega(1e-3);
     // Same equations, same RK4 grid; they differ by round-off (rfe J_O vs closed form, order of
@@ -251,8 +262,8 @@ TEST(OnshoreVerification, AllModesReproduceTheFullModelInSmallMotion) {
   p.luffing.stiffness = 1e3;  // static stretch 5 cm >> vibration: the rope stays taut
   p.deck.heave_amplitude = 0.0;
   const int n = 10;
-  const OnshoreCrane modal(p, {.form = BoomForm::kModal, .modes = n, .elements = n});
-  const OnshoreCrane full(p, {.form = BoomForm::kFull, .elements = n});
+  const OnshoreModel modal(p, testing::Modal(n, n));
+  const OnshoreModel full(p, testing::Full(n));
   const int nq = 4 + n;
   VectorXd p_dot = VectorXd::Zero(n);
   p_dot[0] = 1e-3;
@@ -260,20 +271,23 @@ TEST(OnshoreVerification, AllModesReproduceTheFullModelInSmallMotion) {
   VectorXd xm = modal.InitialState(), xf = full.InitialState();
   for (VectorXd* x : {&xm, &xf}) (*x)[1] = -0.1;  // pay out 4 cm: hoist rope slack
   xm.segment(nq + 4, n) += p_dot;
-  xf.segment(nq + 4, n) += modal.Basis().shapes * p_dot;
-  const ConstantDrive zero(0.0);
-  auto sm = modal.MakeSystem(zero), sf = full.MakeSystem(zero);
+  xf.segment(nq + 4, n) += modal.Boom().basis.shapes * p_dot;
+  const std::vector<optim::DriveFunction> zero{testing::ConstantDrive(0.0)};
+  auto sm = modal.MakeSystem(), sf = full.MakeSystem();
+  sm->SetDrives(zero);
+  sf->SetDrives(zero);
+  VectorXd om(onshore::kOutputCount), of(onshore::kOutputCount);
   rfe::Rk4Integrator rk4(rfe::Rk4Options{.step = 5e-5});
   double max_diff = 0.0, max_defl = 0.0, t = 0.0;
   for (int k = 0; k < 50; ++k, t += 0.01) {
     ASSERT_TRUE(rk4.Integrate(*sm, t, t + 0.01, xm).IsUsable());
     ASSERT_TRUE(rk4.Integrate(*sf, t, t + 0.01, xf).IsUsable());
-    CraneOutputs om, of;
-    sm->Outputs(t + 0.01, xm, &om);
-    sf->Outputs(t + 0.01, xf, &of);
-    max_diff = std::max(max_diff, std::abs(om.tip_deflection - of.tip_deflection));
-    max_defl = std::max(max_defl, std::abs(of.tip_deflection));
-    EXPECT_EQ(of.rope_force, 0.0);
+    sm->Outputs(t + 0.01, xm, om);
+    sf->Outputs(t + 0.01, xf, of);
+    max_diff = std::max(max_diff,
+                        std::abs(om[onshore::kTipDeflection] - of[onshore::kTipDeflection]));
+    max_defl = std::max(max_defl, std::abs(of[onshore::kTipDeflection]));
+    EXPECT_EQ(of[onshore::kRopeForce], 0.0);
   }
   ASSERT_GT(max_defl, 1e-5);
   // Nonlinear terms are O(amplitude) relative (~1e-5 here); 1e-3 leaves room for the residual
@@ -285,19 +299,20 @@ TEST(OnshoreVerification, AllModesReproduceTheFullModelInSmallMotion) {
 // 20-element model to 1 % (DESIGN.md 1: the reduced model is good enough to optimise on).
 TEST(OnshoreVerification, ThreeModesAgreeWithTheFullModelOnASlowLift) {
   const OnshoreCraneParams p;
-  const OnshoreCrane modal(p, {.form = BoomForm::kModal, .modes = 3});
-  const OnshoreCrane full(p, {.form = BoomForm::kFull});
-  const PiecewiseLinearDrive drive =
-      LiftDrive(p.lift, testing::ReferenceOptimum(), testing::StaticTorque(p));
-  OnshoreSimulator sm(modal), sf(full);
+  const OnshoreModel modal(p, testing::Modal(3));
+  const OnshoreModel full(p, testing::Full());
+  const std::vector<optim::DriveFunction> drive =
+      testing::LiftDrives(p, testing::ReferenceOptimum());
+  Simulator sm(modal, DefaultCriteria(modal)), sf(full, DefaultCriteria(full));
   const SimulationResult rm = sm.Run(drive), rf = sf.Run(drive);
   ASSERT_TRUE(PhysicallyValid(rm));
   ASSERT_TRUE(PhysicallyValid(rf));
   EXPECT_EQ(rf.integrator, "cvode_bdf");
   constexpr double kReducedVsFull = 0.01;
   EXPECT_NEAR(rm.objective, rf.objective, kReducedVsFull * rf.objective);
-  EXPECT_NEAR(rm.max_rope_force, rf.max_rope_force, kReducedVsFull * rf.max_rope_force);
-  EXPECT_NEAR(rm.final_height, rf.final_height, 0.01);
+  EXPECT_NEAR(rm.MetricOr("max_rope_force"), rf.MetricOr("max_rope_force"),
+              kReducedVsFull * rf.MetricOr("max_rope_force"));
+  EXPECT_NEAR(rm.MetricOr("final_height"), rf.MetricOr("final_height"), 0.01);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -308,24 +323,26 @@ TEST(OnshoreVerification, ConvergesWithTheStepSize) {
   OnshoreCraneParams p;
   p.deck.mean_level = -30.0;  // deck out of reach after the load is lifted below
   p.deck.heave_amplitude = 0.0;
-  const OnshoreCrane crane(p, {.form = BoomForm::kModal, .modes = 3});
+  const OnshoreModel crane(p, testing::Modal(3));
   // Hanging start: load 0.3 m above its resting place, rope stretched by m g / k.
   VectorXd x0 = crane.InitialState();
   x0[3] += 0.3;
   const double dl = p.load.mass * p.gravity / crane.Equilibrium().rope_stiffness;
   x0[1] = (0.3 + dl) / p.winch.radius;
-  const ConstantDrive torque(1.1 * testing::StaticTorque(p));
-  auto system = crane.MakeSystem(torque);
+  // 1.1 m_N g r_b: the torque channel is in units of the static holding torque.
+  const std::vector<optim::DriveFunction> torque{testing::ConstantDrive(1.1)};
+  auto system = crane.MakeSystem();
+  system->SetDrives(torque);
+  VectorXd out(onshore::kOutputCount);
   std::vector<double> y;
   for (double h : {2e-3, 1e-3, 5e-4}) {
     VectorXd x = x0;
     rfe::Rk4Integrator rk4(rfe::Rk4Options{.step = h});
     ASSERT_TRUE(rk4.Integrate(*system, 0.0, 2.0, x).IsUsable());
-    CraneOutputs out;
-    system->Outputs(2.0, x, &out);
-    ASSERT_GT(out.rope_force, 0.0);
-    ASSERT_EQ(out.contact_force, 0.0);
-    y.push_back(out.rope_force);
+    system->Outputs(2.0, x, out);
+    ASSERT_GT(out[onshore::kRopeForce], 0.0);
+    ASSERT_EQ(out[onshore::kContactForce], 0.0);
+    y.push_back(out[onshore::kRopeForce]);
   }
   // Observed order log2(e(2h)/e(h)): 4 for RK4; at 2 ms h omega_3 = 0.3 is still slightly
   // pre-asymptotic, so accept [3.5, 5].
@@ -334,9 +351,9 @@ TEST(OnshoreVerification, ConvergesWithTheStepSize) {
   EXPECT_LT(order, 5.0);
 
   const OnshoreCraneParams d;
-  const OnshoreCrane lift(d, {.form = BoomForm::kModal, .modes = 3});
-  OnshoreSimulator sim(lift);
-  const PiecewiseLinearDrive drive = InitialTorqueDrive(d);
+  const OnshoreModel lift(d, testing::Modal(3));
+  Simulator sim(lift, DefaultCriteria(lift));
+  const std::vector<optim::DriveFunction> drive = InitialDrives(lift);
   std::vector<double> omega;
   for (double h : {2e-3, 1e-3, 5e-4}) {
     SimulationOptions o;

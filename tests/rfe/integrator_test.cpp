@@ -484,6 +484,8 @@ TEST(Integrators, RejectBadArgumentsWithAMessage) {
     rk4.Integrate(system, 0.0, 1.0, wrong_size);
     FAIL();
   } catch (const std::invalid_argument& e) {
+    FAIL() << "a size mismatch is a programming error (std::logic_error), not bad input: " << e.what();
+  } catch (const std::logic_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("x has size 3 but system.StateSize() = 2"));
   }
   Eigen::VectorXd x = Eigen::Vector2d(std::numeric_limits<double>::quiet_NaN(), 0.0);

@@ -286,18 +286,30 @@ TEST(PlanarChain, SizesAreChecked) {
   const RfeModel model = RfeModel::Build(Boom(4, false));
   PlanarChainWorkspace ws(model);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(4), qdd(5);
-  EXPECT_THROW(ChainForwardDynamics(model, ws, q, Eigen::VectorXd::Zero(5), Eigen::Vector2d(0, -9.81),
-                                    {}, Eigen::VectorXd(), qdd),
-               std::invalid_argument);
+  // A wrong size is the caller's programming error (std::logic_error, not the user's input).
+  const auto internal_error = [](const auto& call) {
+    try {
+      call();
+    } catch (const std::invalid_argument&) {
+      return false;
+    } catch (const std::logic_error&) {
+      return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(internal_error([&] {
+    ChainForwardDynamics(model, ws, q, Eigen::VectorXd::Zero(5), Eigen::Vector2d(0, -9.81), {},
+                         Eigen::VectorXd(), qdd);
+  }));
   const PointForce outside{31.0, {0, 1}};
   EXPECT_THROW(ChainForwardDynamics(model, ws, Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5),
                                     Eigen::Vector2d(0, -9.81), {&outside, 1}, Eigen::VectorXd(),
                                     qdd),
                std::invalid_argument);
-  EXPECT_THROW(ChainForwardDynamicsAfterKinematics(model, ws, q, Eigen::VectorXd::Zero(5),
-                                                   Eigen::Vector2d(0, -9.81), {},
-                                                   Eigen::VectorXd(), qdd),
-               std::invalid_argument);
+  EXPECT_TRUE(internal_error([&] {
+    ChainForwardDynamicsAfterKinematics(model, ws, q, Eigen::VectorXd::Zero(5),
+                                        Eigen::Vector2d(0, -9.81), {}, Eigen::VectorXd(), qdd);
+  }));
 }
 
 }  // namespace

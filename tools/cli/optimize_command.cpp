@@ -64,8 +64,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
     start_drive = parsed.Text("drive");
     const auto reduced = crane.Build({form.form, form.modes, form.elements, study.variant});
     const crane::DriveProblem p = crane.Problem(*reduced);
-    const io::DriveCsv csv = io::ReadDriveCsv(start_drive, io::ChannelNames(p.parameterisation));
-    io::CheckDriveMatches(csv, crane.Kind(), study.variant);
+    const io::DriveCsv csv = io::ReadDriveCsv(start_drive, io::ChannelNames(p.parameterisation), crane.Kind(), study.variant);
     problem.start = io::DecisionFromCsv(csv, p.parameterisation);
     if (!problem.start) {
       throw io::InputError(csv.source, csv.header_line, 1, {},

@@ -87,9 +87,8 @@ int RunReductionCommand(const std::vector<std::string>& args) {
     crane::ModelOptions full{crane::BoomForm::kFull, 0, study.elements, study.variant};
     const auto model = crane.Build(full);
     const crane::DriveProblem p = crane.Problem(*model);
-    const io::DriveCsv csv = io::ReadDriveCsv(drive_source, io::ChannelNames(p.parameterisation));
-    io::CheckDriveMatches(csv, crane.Kind(), study.variant);
-    io::CheckCovers(csv, model->StartTime(), p.criteria.t_end);
+    const io::DriveCsv csv = io::ReadDriveCsv(drive_source, io::ChannelNames(p.parameterisation), crane.Kind(), study.variant);
+    io::CheckCoversLayouts(csv, p.parameterisation);
     study.drives = io::DrivesFromCsv(csv, p.parameterisation);
   }
 

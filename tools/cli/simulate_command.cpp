@@ -72,9 +72,9 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   if (parsed.Has("drive")) {
     drive_source = parsed.Text("drive");
     const io::DriveCsv csv =
-        io::ReadDriveCsv(drive_source, io::ChannelNames(problem.parameterisation));
-    io::CheckDriveMatches(csv, crane.Kind(), form.variant);
-    io::CheckCovers(csv, model->StartTime(), problem.criteria.t_end);
+        io::ReadDriveCsv(drive_source, io::ChannelNames(problem.parameterisation), crane.Kind(),
+                         form.variant);
+    io::CheckCoversLayouts(csv, problem.parameterisation);
     drives = io::DrivesFromCsv(csv, problem.parameterisation);
   } else {
     drives = problem.parameterisation.Build(problem.initial_decision);

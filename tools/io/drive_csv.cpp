@@ -73,21 +73,22 @@ std::optional<double> ParseNumber(const std::string& text, std::string* problem)
 }  // namespace
 
 DriveCsv ReadDriveCsvFromString(std::string_view text, std::string_view source_name,
-                                const std::vector<std::string>& channels) {
+                                const std::vector<std::string>& channels, std::string_view kind,
+                                std::string_view variant) {
   DriveCsv drive;
   drive.source = std::string(source_name);
   const std::string& src = drive.source;
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // BOM
   const int n_channels = static_cast<int>(channels.size());
-  std::string names;  // "'t' (s) and 'value'", for messages
-  std::string tuple = "t";  // "t, value"
-  std::string header = "t";  // "t,value"
+  std::string names = "'t' (s)";  // "'t' (s) and 'value'", for messages
+  std::string tuple = "t";          // "t, value"
+  std::string header = "t";         // "t,value"
   for (int k = 0; k < n_channels; ++k) {
-    names += (k == 0 ? "" : k + 1 == n_channels ? " and " : ", ") + ("'" + channels[static_cast<size_t>(k)] + "'");
+    names += (k + 1 == n_channels ? " and '" : ", '") + channels[static_cast<size_t>(k)] + "'";
     tuple += ", " + channels[static_cast<size_t>(k)];
     header += "," + channels[static_cast<size_t>(k)];
   }
-  const std::string expected_header = "a header with exactly the columns 't' (s) and " + names;
+  const std::string expected_header = "a header with exactly the columns " + names;
   std::vector<std::string> known = {"t"};
   for (const auto& c : channels) known.push_back(c);
   // A single channel may be called `value` (the files of earlier versions).
@@ -136,6 +137,8 @@ DriveCsv ReadDriveCsvFromString(std::string_view text, std::string_view source_n
 
     const std::vector<Cell> cells = SplitCells(line);
     if (drive.header_line == 0) {
+      // A drive made for another crane kind or variant is refused before its columns are read.
+      CheckDriveMatches(drive, kind, variant);
       drive.header_line = line_number;
       for (std::size_t i = 0; i < cells.size(); ++i) {
         const Cell& c = cells[i];
@@ -254,11 +257,28 @@ void DriveCsv::Nodes(int k, std::vector<double>* nt, std::vector<double>* nv,
   }
 }
 
-DriveCsv ReadDriveCsv(const std::filesystem::path& path, const std::vector<std::string>& channels) {
-  return ReadDriveCsvFromString(ReadInputFile(path), path.string(), channels);
+DriveCsv ReadDriveCsv(const std::filesystem::path& path, const std::vector<std::string>& channels,
+                      std::string_view kind, std::string_view variant) {
+  return ReadDriveCsvFromString(ReadInputFile(path), path.string(), channels, kind, variant);
 }
 
-void CheckCovers(const DriveCsv& drive, double t_begin, double t_end, std::string_view path) {
+void CheckDriveMatches(const DriveCsv& csv, std::string_view kind, std::string_view variant) {
+  if (!kind.empty() && !csv.kind.empty() && csv.kind != kind) {
+    throw InputError(csv.source, csv.kind_line, 1, "kind",
+                     "a drive of the " + std::string(kind) + " crane",
+                     "a drive of the " + csv.kind + " crane");
+  }
+  if (!variant.empty() && !csv.variant.empty() && csv.variant != variant) {
+    throw InputError(csv.source, csv.variant_line, 1, "variant",
+                     "a drive of the " + std::string(variant) + " variant (the one asked for)",
+                     "a drive of the " + csv.variant + " variant",
+                     "run with --variant " + csv.variant + ", or give a " + std::string(variant) +
+                         " drive");
+  }
+}
+
+void CheckCovers(const DriveCsv& drive, double t_begin, double t_end, std::string_view path,
+                 int column) {
   const std::string src = path.empty() ? drive.source : std::string(path);
   if (drive.t.empty()) {
     throw InputError(src, 0, 0, {}, "a drive with rows", "no rows");
@@ -273,6 +293,7 @@ void CheckCovers(const DriveCsv& drive, double t_begin, double t_end, std::strin
   std::vector<double> t, v;
   std::vector<int> lines;
   for (int k = 0; k < static_cast<int>(drive.columns.size()); ++k) {
+    if (column >= 0 && k != column) continue;
     drive.Nodes(k, &t, &v, &lines);
     const std::string of = drive.columns.size() > 1 ? " of column " + drive.columns[static_cast<size_t>(k)].name : "";
     if (t.empty()) continue;

@@ -46,16 +46,26 @@ struct DriveCsv {
 
 // Reads a drive with one column per name in `channels` (the drive channels of a model; with a
 // single channel, a column `value` stands for it). The default reads the single-channel file
-// "t,value".
+// "t,value". With `kind` / `variant` given, a file that records another kind or variant is
+// refused (CheckDriveMatches) before its columns are read.
 DriveCsv ReadDriveCsv(const std::filesystem::path& path,
-                      const std::vector<std::string>& channels = {"value"});
+                      const std::vector<std::string>& channels = {"value"},
+                      std::string_view kind = {}, std::string_view variant = {});
 DriveCsv ReadDriveCsvFromString(std::string_view text, std::string_view source_name = "<string>",
-                                const std::vector<std::string>& channels = {"value"});
+                                const std::vector<std::string>& channels = {"value"},
+                                std::string_view kind = {}, std::string_view variant = {});
+
+// Throws InputError at the file's `# kind:` / `# variant:` line when it records a crane kind or
+// drive variant other than the given ones (empty: not checked); a drive of another unit would
+// otherwise be misread.
+void CheckDriveMatches(const DriveCsv& csv, std::string_view kind, std::string_view variant);
 
 // Throws InputError unless every channel's nodes cover [t_begin, t_end] (s), within a relative
 // tolerance of 1e-9 for times printed with finite precision. `path` names the file in the
 // message; empty: drive.source.
-void CheckCovers(const DriveCsv& drive, double t_begin, double t_end, std::string_view path = {});
+// `column` >= 0: that column only.
+void CheckCovers(const DriveCsv& drive, double t_begin, double t_end, std::string_view path = {},
+                 int column = -1);
 
 // The text of a drive file: the kind and variant lines, a header line of the channels' units,
 // then one row per node time of any channel (empty cells where a channel has no node).

@@ -28,18 +28,9 @@ std::optional<Eigen::VectorXd> ChannelDecision(const DriveCsv& csv, int k,
 
 }  // namespace
 
-void CheckDriveMatches(const DriveCsv& csv, std::string_view kind, std::string_view variant) {
-  if (!csv.kind.empty() && csv.kind != kind) {
-    throw InputError(csv.source, csv.kind_line, 1, "kind",
-                     "a drive of the " + std::string(kind) + " crane",
-                     "a drive of the " + csv.kind + " crane");
-  }
-  if (!csv.variant.empty() && csv.variant != variant) {
-    throw InputError(csv.source, csv.variant_line, 1, "variant",
-                     "a drive of the " + std::string(variant) + " variant (the one asked for)",
-                     "a drive of the " + csv.variant + " variant",
-                     "run with --variant " + csv.variant + ", or give a " + std::string(variant) +
-                         " drive");
+void CheckCoversLayouts(const DriveCsv& csv, const optim::DriveParameterisation& p) {
+  for (int k = 0; k < p.ChannelCount() && k < static_cast<int>(csv.columns.size()); ++k) {
+    CheckCovers(csv, p.channel(k).layout->StartTime(), p.channel(k).layout->EndTime(), {}, k);
   }
 }
 

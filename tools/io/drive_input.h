@@ -14,9 +14,9 @@
 
 namespace rfekit::io {
 
-// Throws InputError at the file's `# kind:` / `# variant:` line when it records a crane kind or
-// drive variant other than the model's (a drive of another unit would be misread).
-void CheckDriveMatches(const DriveCsv& csv, std::string_view kind, std::string_view variant);
+// Throws InputError unless every channel's nodes cover its layout's span (the time the
+// parameterisation defines the drive over; CheckCovers of drive_csv.h, channel by channel).
+void CheckCoversLayouts(const DriveCsv& csv, const optim::DriveParameterisation& p);
 
 // The drive functions of a CSV read with the parameterisation's channel names (in its channel
 // order): a channel whose nodes are its layout's nodes is built by the layout exactly (the same

@@ -207,7 +207,9 @@ nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenanc
   j["objective_description"] = m.criteria.objective_description;
   j["objective_initial"] = NumberOrNull(m.initial.result.objective);
   j["objective_optimal"] = NumberOrNull(m.optimal.result.objective);
-  j["evaluations"] = m.optimisation.total_evaluations + s.rigid_optimisation.total_evaluations;
+  // On the rigid boom the curve-II optimisation is the main one: counted once.
+  j["evaluations"] = m.optimisation.total_evaluations +
+                     (s.options.boom == crane::BoomForm::kRigid ? 0 : s.rigid_optimisation.total_evaluations);
   j["wall_seconds"] = s.wall_seconds;
   j["decision"] = ToVector(m.optimal.decision);
   const optim::DriveParameterisation& p = m.parameterisation;
