@@ -6,35 +6,45 @@
 #include <memory>
 #include <vector>
 
-#include "crane/onshore_crane.h"
-#include "crane/onshore_simulator.h"
+#include <Eigen/Core>
+
+#include "crane/crane_model.h"
+#include "crane/onshore/onshore_crane.h"
+#include "crane/simulator.h"
+#include "optim/drive_function.h"
 
 namespace {
 
 using rfekit::crane::BoomForm;
-using rfekit::crane::OnshoreCrane;
-using rfekit::crane::OnshoreCraneOptions;
-using rfekit::crane::OnshoreCraneParams;
+using rfekit::crane::CraneModel;
+using rfekit::crane::ModelOptions;
+using rfekit::crane::onshore::OnshoreCrane;
+using rfekit::crane::onshore::OnshoreCraneParams;
 
-OnshoreCraneOptions FormFor(int code) {
+ModelOptions FormFor(int code) {
   // code: 0 rigid, 3 modal m = 3, otherwise full with `code` elements
   if (code == 0) return {.form = BoomForm::kRigid};
   if (code == 3) return {.form = BoomForm::kModal, .modes = 3};
   return {.form = BoomForm::kFull, .elements = code};
 }
 
-rfekit::crane::PiecewiseLinearDrive Optimum(const OnshoreCraneParams& p) {
-  return rfekit::crane::LiftDrive(p.lift, {0.2797, 0.1, 0.7, 0.9, 1.3, 0.6, 0.3, 0.2},
-                                  p.load.mass * p.gravity * p.winch.radius);
+// The reference optimum torque drive: the lift's nodal values in units of the static holding
+// torque m_N g r_b (the unit of the torque channel), through the kind's drive parameterisation.
+std::vector<rfekit::optim::DriveFunction> Optimum(const OnshoreCrane& crane,
+                                                  const CraneModel& model) {
+  Eigen::VectorXd nodes(8);
+  nodes << 0.2797, 0.1, 0.7, 0.9, 1.3, 0.6, 0.3, 0.2;
+  return crane.Problem(model).parameterisation.Build(nodes);
 }
 
 void BM_OnshoreRhs(benchmark::State& state) {
-  const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, FormFor(static_cast<int>(state.range(0))));
-  const auto drive = Optimum(p);
-  auto system = crane.MakeSystem(drive);
-  Eigen::VectorXd x = crane.InitialState();
-  x[1] = 0.3;  // rope taut: every force active
+  const OnshoreCrane crane{OnshoreCraneParams{}};
+  const auto model = crane.Build(FormFor(static_cast<int>(state.range(0))));
+  const auto drives = Optimum(crane, *model);
+  auto system = model->MakeSystem();
+  system->SetDrives(drives);
+  // The initial state with 0.3 rad of rope wound in: rope taut, every force active.
+  const Eigen::VectorXd x = model->RepresentativeState();
   Eigen::VectorXd xdot(x.size());
   double t = 1.0;
   for (auto _ : state) {
@@ -42,21 +52,22 @@ void BM_OnshoreRhs(benchmark::State& state) {
     benchmark::DoNotOptimize(xdot.data());
     t += 1e-9;
   }
-  state.counters["dof"] = crane.Dof();
+  state.counters["dof"] = model->Dof();
 }
 BENCHMARK(BM_OnshoreRhs)->Arg(0)->Arg(3)->Arg(20)->Arg(100)->Arg(500)->Unit(benchmark::kNanosecond);
 
 void BM_OnshoreLift(benchmark::State& state) {
-  const OnshoreCraneParams p;
-  const OnshoreCrane crane(p, FormFor(static_cast<int>(state.range(0))));
-  rfekit::crane::OnshoreSimulator sim(crane);
-  const auto drive = Optimum(p);
+  const OnshoreCrane crane{OnshoreCraneParams{}};
+  const auto model = crane.Build(FormFor(static_cast<int>(state.range(0))));
+  rfekit::crane::Simulator sim(*model, crane.Problem(*model).criteria);
+  const auto drives = Optimum(crane, *model);
   rfekit::crane::SimulationResult r;
   for (auto _ : state) {
-    sim.Run(drive, rfekit::crane::SimulationOptions(), nullptr, &r);
+    sim.Run(drives, rfekit::crane::SimulationOptions(), nullptr, &r);
     benchmark::DoNotOptimize(r.objective);
   }
-  state.counters["dof"] = crane.Dof();
+  if (!r.ok) state.SkipWithError(r.integration.message.c_str());
+  state.counters["dof"] = model->Dof();
   state.counters["steps"] = static_cast<double>(r.steps);
   state.counters["rhs"] = static_cast<double>(r.rhs_evaluations);
 }

@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "modal/modal_analysis.h"
-#include "crane/onshore_params.h"
+#include "crane/onshore/onshore_params.h"
 #include "rfe/rfe_model.h"
 
 namespace {
@@ -14,7 +14,7 @@ using rfekit::modal::EigenMethod;
 
 // The built-in model's boom (MODELS.md 4.4) divided into n segments.
 rfekit::rfe::RfeModel Boom(int n) {
-  rfekit::rfe::BeamSpec spec = rfekit::crane::OnshoreCraneParams::DefaultBoom();
+  rfekit::rfe::BeamSpec spec = rfekit::crane::onshore::OnshoreCraneParams::DefaultBoom();
   spec.elements = n;
   return rfekit::rfe::RfeModel::Build(spec);
 }

@@ -8,14 +8,14 @@
 #include <benchmark/benchmark.h>
 
 #include "rfe/planar_chain.h"
-#include "crane/onshore_params.h"
+#include "crane/onshore/onshore_params.h"
 #include "rfe/rfe_model.h"
 
 namespace {
 
 // The built-in model's boom (MODELS.md 4.4) divided into n segments.
 rfekit::rfe::RfeModel Boom(int n) {
-  rfekit::rfe::BeamSpec spec = rfekit::crane::OnshoreCraneParams::DefaultBoom();
+  rfekit::rfe::BeamSpec spec = rfekit::crane::onshore::OnshoreCraneParams::DefaultBoom();
   spec.elements = n;
   return rfekit::rfe::RfeModel::Build(spec);
 }

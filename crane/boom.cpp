@@ -4,6 +4,7 @@
 // joint coordinates, O(n) articulated-body recursion).
 #include "crane/boom.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "modal/modal_analysis.h"
 #include "rfe/planar_chain.h"
@@ -218,7 +220,19 @@ BoomModel BoomModel::Build(const rfe::BeamSpec& beam, BoomForm form, int modes, 
         b.rfe.StiffnessMatrix(), b.rfe.MassMatrix(), Eigen::EigenvaluesOnly);
     b.highest_frequency = std::sqrt(eig.eigenvalues().maxCoeff());
   } else if (m > 0) {
-    b.highest_frequency = b.basis.omega.maxCoeff();
+    // The modal boom pinned at its foot: the modes' frequencies rise with the free rotation
+    // (mass I - h h^T / J_O) and the stiffness-proportional damping gives the highest ones real
+    // eigenvalues near -beta omega^2. An explicit step must resolve the largest |lambda| of
+    // x' = [0 I; -M^-1 K, -M^-1 C] x, not only omega_m.
+    const Eigen::MatrixXd M =
+        Eigen::MatrixXd::Identity(m, m) - b.basis.h * b.basis.h.transpose() / b.basis.J_O;
+    const Eigen::MatrixXd Minv = M.inverse();
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+    A.topRightCorner(m, m).setIdentity();
+    A.bottomLeftCorner(m, m) = -Minv * b.basis.omega.array().square().matrix().asDiagonal();
+    A.bottomRightCorner(m, m) = -Minv * b.basis.damping;
+    const double rho = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
+    b.highest_frequency = std::max(b.basis.omega.maxCoeff(), rho);
   }
   return b;
 }

@@ -40,7 +40,10 @@ struct BoomModel {
   BoomForm form = BoomForm::kRigid;
   rfe::RfeModel rfe;          // every form: the full form integrates it, the others are built from it
   modal::ModalBasis basis;    // m modes for kModal; m = 0 (J_O and S_1 only) otherwise
-  double highest_frequency = 0.0;  // rad/s: omega_m (modal), the chain's highest (full), 0 (rigid)
+  // 1/s, the fastest rate of the linearised boom, for the RK4 stability check: the spectral
+  // radius of the pinned, damped modal boom (>= omega_m; modal), the clamped chain's highest
+  // frequency (full; CVODE integrates it), 0 (rigid).
+  double highest_frequency = 0.0;
 
   // Deformation coordinates of the form: 0 (rigid), m (modal), n (full).
   int DeformationCount() const;

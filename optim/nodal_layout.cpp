@@ -16,9 +16,10 @@ DriveFunction NodalLayout::Build(const Eigen::Ref<const Eigen::VectorXd>& decisi
   return drive;
 }
 
-Eigen::VectorXd NodalLayout::DoubleIntegralCoefficients(double t_end) const {
-  // Both interpolations are linear maps of the decision, so c_k is the repeated integral of the
-  // function built from the k-th unit vector (exact up to round-off).
+Eigen::VectorXd NodalLayout::UnitDecisionValues(
+    const std::function<double(const DriveFunction&)>& functional) const {
+  // Both interpolations are linear maps of the decision, so a linear functional's coefficient c_k
+  // is its value on the function built from the k-th unit vector (exact up to round-off).
   const std::unique_ptr<LayoutWorkspace> workspace = MakeWorkspace();
   DriveFunction drive;
   Eigen::VectorXd unit = Eigen::VectorXd::Zero(DecisionSize());
@@ -26,10 +27,18 @@ Eigen::VectorXd NodalLayout::DoubleIntegralCoefficients(double t_end) const {
   for (int k = 0; k < DecisionSize(); ++k) {
     unit[k] = 1.0;
     Build(unit, workspace.get(), &drive);
-    c[k] = drive.DoubleIntegral(t_end);
+    c[k] = functional(drive);
     unit[k] = 0.0;
   }
   return c;
+}
+
+Eigen::VectorXd NodalLayout::IntegralCoefficients(double t_end) const {
+  return UnitDecisionValues([t_end](const DriveFunction& f) { return f.Integral(t_end); });
+}
+
+Eigen::VectorXd NodalLayout::DoubleIntegralCoefficients(double t_end) const {
+  return UnitDecisionValues([t_end](const DriveFunction& f) { return f.DoubleIntegral(t_end); });
 }
 
 }  // namespace rfekit::optim

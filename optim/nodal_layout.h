@@ -5,6 +5,7 @@
 // the scratch of Build lives in a LayoutWorkspace the caller owns (one per thread).
 
 #include <Eigen/Dense>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -70,8 +71,9 @@ class NodalLayout {
   DriveFunction Build(const Eigen::Ref<const Eigen::VectorXd>& decision) const;
 
   // c with  integral_{StartTime}^{t_end} f dt = c . decision  (the map is linear in the decision);
-  // t_end [s] may lie outside the nodes (the function is held constant there).
-  virtual Eigen::VectorXd IntegralCoefficients(double t_end) const = 0;
+  // t_end [s] may lie outside the nodes (the function is held constant there). Default: by
+  // linearity, c_k is the integral of the function of the k-th unit decision.
+  virtual Eigen::VectorXd IntegralCoefficients(double t_end) const;
   // c with  integral_{StartTime}^{t_end} integral_{StartTime}^{s} f dtau ds = c . decision  (e.g.
   // an angle from a prescribed acceleration). Default: by linearity, c_k is the repeated integral
   // of the function of the k-th unit decision, computed exactly piece by piece
@@ -84,6 +86,10 @@ class NodalLayout {
   virtual std::unique_ptr<NodalLayout> Clone() const = 0;
 
  protected:
+  // The values of a linear functional of the drive on the functions of the unit decisions: the
+  // coefficients c with functional(f(decision)) = c . decision.
+  Eigen::VectorXd UnitDecisionValues(const std::function<double(const DriveFunction&)>& functional) const;
+
   NodalLayout() = default;
   NodalLayout(const NodalLayout&) = default;
   NodalLayout& operator=(const NodalLayout&) = default;

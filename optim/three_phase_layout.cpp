@@ -132,20 +132,4 @@ DriveFunction ThreePhaseLayout::Build(const Eigen::Ref<const Eigen::VectorXd>& d
 
 Eigen::VectorXd ThreePhaseLayout::IntegralCoefficients() const { return IntegralCoefficients(t_b); }
 
-Eigen::VectorXd ThreePhaseLayout::IntegralCoefficients(double t_end) const {
-  // Both interpolations are linear maps of the decision, so c_k is the integral of the function
-  // built from the k-th unit vector (exact up to round-off).
-  ThreePhaseWorkspace workspace;
-  DriveFunction drive;
-  Eigen::VectorXd unit = Eigen::VectorXd::Zero(DecisionSize());
-  Eigen::VectorXd c(DecisionSize());
-  for (int k = 0; k < DecisionSize(); ++k) {
-    unit[k] = 1.0;
-    Build(unit, &workspace, &drive);
-    c[k] = drive.Integral(t_end);
-    unit[k] = 0.0;
-  }
-  return c;
-}
-
 }  // namespace rfekit::optim

@@ -78,7 +78,7 @@ struct ThreePhaseLayout : public NodalLayout {
   // decision for both interpolations). t_end defaults to t_B. Used to impose the drum stop
   // alpha'(t_B) = alpha'(t_A) + integral alpha'' dt = 0 (eq. 19) exactly in the acceleration variant.
   Eigen::VectorXd IntegralCoefficients() const;
-  Eigen::VectorXd IntegralCoefficients(double t_end) const override;
+  using NodalLayout::IntegralCoefficients;  // (double t_end)
 
   DriveInterpolation Interpolation() const override { return interpolation; }
   std::unique_ptr<NodalLayout> Clone() const override { return std::make_unique<ThreePhaseLayout>(*this); }

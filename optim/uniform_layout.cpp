@@ -95,19 +95,4 @@ void UniformLayout::Build(const Eigen::Ref<const Eigen::VectorXd>& decision,
   }
 }
 
-Eigen::VectorXd UniformLayout::IntegralCoefficients(double t) const {
-  // Linear in the decision: c_k is the integral of the function of the k-th unit vector.
-  UniformWorkspace workspace;
-  DriveFunction drive;
-  Eigen::VectorXd unit = Eigen::VectorXd::Zero(DecisionSize());
-  Eigen::VectorXd c(DecisionSize());
-  for (int k = 0; k < DecisionSize(); ++k) {
-    unit[k] = 1.0;
-    Build(unit, &workspace, &drive);
-    c[k] = drive.Integral(t);
-    unit[k] = 0.0;
-  }
-  return c;
-}
-
 }  // namespace rfekit::optim

@@ -48,8 +48,6 @@ struct UniformLayout : public NodalLayout {
   void Build(const Eigen::Ref<const Eigen::VectorXd>& decision, LayoutWorkspace* workspace,
              DriveFunction* drive) const override;
 
-  // integral_{t_start}^{t} f dt = c . decision, t [s].
-  Eigen::VectorXd IntegralCoefficients(double t) const override;
 
   DriveInterpolation Interpolation() const override { return interpolation; }
   std::unique_ptr<NodalLayout> Clone() const override {

@@ -1,8 +1,10 @@
 # libFuzzer targets for the two text readers (issue 7): the model-file loader and the drive-CSV
 # reader. Only with -DRFEKIT_BUILD_FUZZERS=ON and clang; see docs/reliability.md for the commands.
-# The targets compile the reader sources themselves (they depend on headers, toml++ and Eigen
-# only), instrumented for coverage, address and undefined-behaviour checks; the rest of rfekit is
-# not rebuilt.
+# The targets link rfekit::io (the model-file layer, the crane-kind registry and, through it,
+# each kind's loader in rfekit::crane). The libraries that hold the readers, rfekit::io and
+# rfekit::crane, are compiled with coverage instrumentation (-fsanitize=fuzzer-no-link) and the
+# address and undefined-behaviour checks, so that libFuzzer sees the readers' branches; this
+# happens in the fuzz build only (this file is read only with RFEKIT_BUILD_FUZZERS=ON).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "RFEKIT_BUILD_FUZZERS needs clang (libFuzzer): configure with "
                       "-DCMAKE_CXX_COMPILER=clang++")
@@ -10,29 +12,25 @@ endif()
 
 set(RFEKIT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
+set(RFEKIT_FUZZ_LIBRARY_FLAGS -fsanitize=fuzzer-no-link,address,undefined
+                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
-# The built-in model text, generated here as tools/ does (model_file.cpp refers to it).
-set(fuzz_embedded ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_model.cpp)
-add_custom_command(
-  OUTPUT ${fuzz_embedded}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/examples/onshore.toml
-          -DOUTPUT=${fuzz_embedded} -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${PROJECT_SOURCE_DIR}/examples/onshore.toml ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding examples/onshore.toml for the fuzzers")
+# The readers' libraries, instrumented; whatever links them (the fuzzers, and the rfekit
+# executable of this build) links the sanitizer runtimes.
+foreach(library rfekit_io rfekit_crane)
+  target_compile_options(${library} PRIVATE ${RFEKIT_FUZZ_LIBRARY_FLAGS})
+  target_link_options(${library} INTERFACE -fsanitize=address,undefined)
+endforeach()
 
 function(rfekit_add_fuzzer name)
   add_executable(${name} ${ARGN})
   target_compile_options(${name} PRIVATE ${RFEKIT_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${RFEKIT_FUZZ_FLAGS})
-  target_link_libraries(${name} PRIVATE rfekit_options Eigen3::Eigen tomlplusplus::tomlplusplus)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE rfekit::io rfekit_options)
 endfunction()
 
-rfekit_add_fuzzer(rfekit_model_file_fuzzer model_file_fuzzer.cpp
-  ${PROJECT_SOURCE_DIR}/tools/model_file.cpp ${PROJECT_SOURCE_DIR}/tools/input_error.cpp
-  ${fuzz_embedded})
-rfekit_add_fuzzer(rfekit_drive_csv_fuzzer drive_csv_fuzzer.cpp
-  ${PROJECT_SOURCE_DIR}/tools/drive_csv.cpp ${PROJECT_SOURCE_DIR}/tools/input_error.cpp)
+rfekit_add_fuzzer(rfekit_model_file_fuzzer model_file_fuzzer.cpp)
+rfekit_add_fuzzer(rfekit_drive_csv_fuzzer drive_csv_fuzzer.cpp)
 
 # `fuzz_smoke` target: runs each fuzzer for RFEKIT_FUZZ_SECONDS on a fresh copy of its seeds
 # (tests/fuzz/run_fuzzers.sh does the same from the command line).

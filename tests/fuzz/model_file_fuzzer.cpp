@@ -1,7 +1,9 @@
-// libFuzzer target: the model-file loader (tools/model_file.cpp). Any input must either load or
-// throw tools::InputError with a one-line message (plus an optional hint line) that starts with
-// the source name; anything else (a crash, a sanitizer report, another exception) is a finding.
-// A model that loads must hold only finite numbers where the struct documents a finite quantity.
+// libFuzzer target: the model-file loader (tools/io/model_file.cpp, the crane-kind registry and
+// the onshore loader behind it). Any input must either load or throw io::InputError with a
+// one-line message (plus an optional hint line) that starts with the source name; anything else
+// (a crash, a sanitizer report, another exception) is a finding. A model that loads must hold
+// only finite numbers where the parameters document a finite quantity, and give valid criteria
+// (its kind's defaults with the file's [objective] / [[constraint]] changes) in every variant.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -9,8 +11,9 @@
 #include <string>
 #include <string_view>
 
-#include "tools/input_error.h"
-#include "tools/model_file.h"
+#include "crane/onshore/onshore_crane.h"
+#include "tools/io/input_error.h"
+#include "tools/io/model_file.h"
 
 namespace {
 
@@ -18,12 +21,13 @@ void Check(bool condition) {
   if (!condition) std::abort();
 }
 
-void CheckMessage(const rfekit::tools::InputError& e) {
+void CheckMessage(const rfekit::io::InputError& e) {
   const std::string what = e.what();
   Check(what.rfind("<fuzz>", 0) == 0);
   const std::string first = what.substr(0, what.find("\n  hint: "));
   Check(first.find('\n') == std::string::npos);
   Check(first.find(": error: ") != std::string::npos);
+  Check(e.hint().find('\n') == std::string::npos);
 }
 
 void CheckBeam(const rfekit::rfe::BeamSpec& b) {
@@ -40,23 +44,38 @@ void CheckBeam(const rfekit::rfe::BeamSpec& b) {
   }
 }
 
+void CheckOnshore(const rfekit::crane::onshore::OnshoreCraneParams& p) {
+  CheckBeam(p.boom);
+  Check(p.lift.t_A < p.lift.t_R && p.lift.t_R < p.lift.t_H && p.lift.t_H < p.lift.t_B);
+  Check(p.integration.dt > 0.0 && p.integration.dt <= p.lift.t_B - p.lift.t_A);
+  Check(p.integration.output_dt >= p.integration.dt);
+  Check(std::isfinite(p.load.mass) && p.load.mass > 0.0);
+  Check(static_cast<int>(p.torque_drive.initial.size()) == p.lift.n1 + p.lift.n2 + 1);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    const auto p = rfekit::tools::LoadOnshoreModelFromString(text, "<fuzz>");
-    CheckBeam(p.boom);
-    Check(p.lift.t_A < p.lift.t_R && p.lift.t_R < p.lift.t_H && p.lift.t_H < p.lift.t_B);
-    Check(p.integration.dt > 0.0 && p.integration.dt <= p.lift.t_B - p.lift.t_A);
-    Check(std::isfinite(p.load.mass) && p.load.mass > 0.0);
-    Check(static_cast<int>(p.torque_drive.initial.size()) == p.lift.n1 + p.lift.n2 + 1);
-  } catch (const rfekit::tools::InputError& e) {
+    const rfekit::io::LoadedModel m = rfekit::io::LoadModelFromString(text, "<fuzz>");
+    Check(m.crane != nullptr && m.source == "<fuzz>" && m.text == text);
+    if (const auto* onshore =
+            dynamic_cast<const rfekit::crane::onshore::OnshoreCrane*>(m.crane.get())) {
+      Check(onshore->Kind() == "onshore");
+      CheckOnshore(onshore->Params());
+    }
+    // The loader validated the criteria in every variant: asking for them again cannot fail.
+    for (const std::string& variant : m.crane->Variants()) {
+      const rfekit::crane::Criteria c = m.crane->CriteriaFor(variant);
+      Check(std::isfinite(c.t_end));
+    }
+  } catch (const rfekit::io::InputError& e) {
     CheckMessage(e);
   }
   try {
-    CheckBeam(rfekit::tools::LoadBeamSpecFromString(text, "<fuzz>"));
-  } catch (const rfekit::tools::InputError& e) {
+    CheckBeam(rfekit::io::LoadBeamSpecFromString(text, "<fuzz>"));
+  } catch (const rfekit::io::InputError& e) {
     CheckMessage(e);
   }
   return 0;

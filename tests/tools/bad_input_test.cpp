@@ -14,11 +14,11 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/run_command.h"
-#include "tools/drive_csv.h"
-#include "tools/input_error.h"
-#include "tools/model_file.h"
+#include "tools/io/drive_csv.h"
+#include "tools/io/input_error.h"
+#include "tools/io/model_file.h"
 
-namespace rfekit::tools {
+namespace rfekit::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -124,25 +124,36 @@ const BadFile kBadFiles[] = {
      "m from the tip"},
     {"y_min_above_tip.toml", "3:9", "lift.y_min",
      "a target height below the boom tip height L sin(phi0) = 25.9808 m", "30 m"},
-    // Drive CSV files (run with the built-in model, lift [0, 9] s).
-    {"drive_empty.csv", "1:1", "", "a header 't,value' and at least 2 rows", "no header"},
-    {"drive_header_only.csv", "2:1", "", "at least 2 rows (t, value)", "0 rows"},
-    {"drive_one_row.csv", "2:1", "", "at least 2 rows (t, value)", "1 row"},
-    {"drive_missing_value_column.csv", "1:3", "", "exactly the columns 't' (s) and 'value'",
+    // Model files: the crane kind and the criteria tables.
+    {"unknown_crane_kind.toml", "3:8", "crane.kind", "one of \"onshore\"", "\"offshore\" (a string)"},
+    {"constraint_without_bound.toml", "2:1", "constraint[0].max",
+     "a bound max = ... or min = ... for a new constraint", "nothing: the key is required"},
+    // Drive CSV files (run with the built-in model: the torque variant, whose drive channel is
+    // `torque` (a single channel's column may be called `value`), over the lift [0, 9] s).
+    {"drive_empty.csv", "1:1", "", "a header 't,torque' and at least 2 rows", "no header"},
+    {"drive_header_only.csv", "2:1", "", "at least 2 rows (t, torque)", "0 rows"},
+    {"drive_one_row.csv", "2:1", "", "at least 2 rows (t, torque)", "1 row"},
+    {"drive_missing_value_column.csv", "1:3", "", "exactly the columns 't' (s) and 'torque'",
      "column 'val'"},
-    {"drive_no_t_column.csv", "1:1", "", "exactly the columns 't' (s) and 'value'", "column 'time'"},
-    {"drive_duplicate_column.csv", "1:3", "", "exactly the columns 't' (s) and 'value'",
+    {"drive_no_t_column.csv", "1:1", "", "exactly the columns 't' (s) and 'torque'", "column 'time'"},
+    {"drive_duplicate_column.csv", "1:3", "", "exactly the columns 't' (s) and 'torque'",
      "column 't' twice"},
-    {"drive_three_cells.csv", "2:9", "", "2 cells (t, value) per row", "3 cells"},
-    {"drive_non_numeric.csv", "3:3", "", "a finite number in column value", "'abc'"},
-    {"drive_empty_cell.csv", "2:5", "", "a finite number in column value", "an empty cell"},
-    {"drive_nan.csv", "2:3", "", "a finite number in column value", "'nan' (not a finite number)"},
-    {"drive_inf.csv", "3:5", "", "a finite number in column value", "'inf' (not a finite number)"},
+    {"drive_three_cells.csv", "2:9", "", "2 cells (t, torque) per row", "3 cells"},
+    {"drive_non_numeric.csv", "3:3", "", "a finite number in column torque", "'abc'"},
+    {"drive_empty_cell.csv", "2:5", "", "a finite number in column torque", "an empty cell"},
+    {"drive_nan.csv", "2:3", "", "a finite number in column torque", "'nan' (not a finite number)"},
+    {"drive_inf.csv", "3:5", "", "a finite number in column torque", "'inf' (not a finite number)"},
     {"drive_time_not_increasing.csv", "4:1", "", "t strictly increasing, > 2 s", "found 2"},
-    {"drive_starts_late.csv", "2:1", "", "a first time t <= 0 s (the drive must cover the lift [0, 9] s)",
+    {"drive_starts_late.csv", "2:1", "", "a first time t <= 0 s (the drive must cover the run [0, 9] s)",
      "t = 1 s"},
-    {"drive_ends_early.csv", "5:1", "", "a last time t >= 9 s (the drive must cover the lift [0, 9] s)",
+    {"drive_ends_early.csv", "5:1", "", "a last time t >= 9 s (the drive must cover the run [0, 9] s)",
      "t = 5 s"},
+    // Drive CSV files made for another crane kind or drive variant (their `# kind:` and
+    // `# variant:` lines before the header).
+    {"drive_other_variant.csv", "3:1", "variant",
+     "a drive of the torque variant (the one asked for)", "a drive of the acceleration variant"},
+    {"drive_other_kind.csv", "2:1", "kind", "a drive of the onshore crane",
+     "a drive of the offshore crane"},
 };
 
 bool IsCsv(const std::string& file) { return file.size() > 4 && file.ends_with(".csv"); }
@@ -236,9 +247,11 @@ const BadOption kBadOptions[] = {
     {"UnknownCommand", "simulat", {"unknown command 'simulat'"}},
     {"UnknownOption", "simulate --time-step 0.001", {"rfekit simulate: error:", "time-step"}},
     {"UnknownOptionOptimize", "optimize --thread-count 2", {"rfekit optimize: error:", "thread-count"}},
-    {"WrongTypeDouble", "simulate --dt abc", {"rfekit simulate: error:", "'abc'", "--dt"}},
-    {"WrongTypeInteger", "simulate --modes 3.5", {"'3.5'", "--modes"}},
-    {"IntegerOverflow", "optimize --threads 99999999999", {"'99999999999'", "--threads"}},
+    {"WrongTypeDouble", "simulate --dt abc",
+     {"rfekit simulate: error:", "--dt expects a number (s), got 'abc'"}},
+    {"WrongTypeInteger", "simulate --modes 3.5", {"--modes expects an integer, got '3.5'"}},
+    {"IntegerOverflow", "optimize --threads 99999999999",
+     {"--threads expects an integer, got '99999999999'"}},
     {"MissingArgument", "simulate --dt", {"--dt", "missing"}},
     {"DtOutOfRange", "simulate --dt 5", {"--dt must be in [1e-07, 0.1], got 5"}},
     {"DtNegative", "simulate --dt -0.001", {"--dt"}},
@@ -252,9 +265,13 @@ const BadOption kBadOptions[] = {
     {"ModesMoreThanSdes", "simulate --modes 25", {"--modes 25 exceeds the 20 sdes of the boom"}},
     {"BadBoom", "simulate --boom flexible", {"--boom must be rigid, modal or full, got 'flexible'"}},
     {"BadBoomOptimize", "optimize --boom full", {"--boom must be rigid or modal", "got 'full'"}},
-    {"BadVariant", "simulate --variant speed", {"--variant must be torque or acceleration, got 'speed'"}},
+    {"BadVariant", "simulate --variant speed",
+     {"--variant must be torque or acceleration for the onshore crane, got 'speed'"}},
+    {"BadVariantOptimize", "optimize --variant speed",
+     {"--variant must be torque or acceleration for the onshore crane, got 'speed'"}},
     {"BadIntegrator", "simulate --integrator euler", {"--integrator must be", "got 'euler'"}},
-    {"BadMethod", "optimize --method simplex", {"--method 'simplex' is not known", "hooke-jeeves"}},
+    {"BadMethod", "optimize --method simplex",
+     {"--method must be hooke-jeeves, cobyla", "got 'simplex'"}},
     {"BadEigenMethod", "modes --method qr", {"--method must be auto, dense or sparse, got 'qr'"}},
     {"RigidContradictsModes", "simulate --boom rigid --modes 3", {"--boom rigid contradicts --modes 3"}},
     {"RigidContradictsModesOptimize", "optimize --boom rigid --modes 2",
@@ -315,15 +332,15 @@ TEST(FuzzRegression, ModelFileInputsLoadOrAreRejectedCleanly) {
   EXPECT_FALSE(files.empty());
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
-    const std::string text = ReadInputFile(f);
+    const std::string text = io::ReadInputFile(f);
     for (int loader = 0; loader < 2; ++loader) {
       try {
         if (loader == 0) {
-          (void)LoadOnshoreModelFromString(text, "<fuzz>");
+          (void)io::LoadModelFromString(text, "<fuzz>");
         } else {
-          (void)LoadBeamSpecFromString(text, "<fuzz>");
+          (void)io::LoadBeamSpecFromString(text, "<fuzz>");
         }
-      } catch (const InputError& e) {
+      } catch (const io::InputError& e) {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind("<fuzz>", 0), 0u) << what;
         // One line plus an optional hint line: control characters from the file are escaped.
@@ -339,13 +356,13 @@ TEST(FuzzRegression, DriveCsvInputsReadOrAreRejectedCleanly) {
   for (const auto& f : RegressionInputs("drive_csv")) {
     SCOPED_TRACE(f.string());
     try {
-      const DriveCsv csv = ReadDriveCsvFromString(ReadInputFile(f), "<fuzz>");
+      const io::DriveCsv csv = io::ReadDriveCsvFromString(io::ReadInputFile(f), "<fuzz>");
       EXPECT_GE(csv.t.size(), 2u);
-    } catch (const InputError& e) {
+    } catch (const io::InputError& e) {
       EXPECT_EQ(std::string(e.what()).rfind("<fuzz>:", 0), 0u) << e.what();
     }
   }
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::cli

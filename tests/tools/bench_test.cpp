@@ -13,7 +13,7 @@
 
 #include "tests/support/run_command.h"
 
-namespace rfekit::tools {
+namespace rfekit::cli {
 namespace {
 
 using rfekit::testing::RunRfekit;
@@ -89,4 +89,4 @@ TEST(BenchCommand, BadRepeatExitsTwo) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::cli

@@ -5,7 +5,7 @@
 #include "rfekit/version.h"
 #include "tests/support/run_command.h"
 
-namespace rfekit::tools {
+namespace rfekit::cli {
 namespace {
 
 using ::testing::HasSubstr;
@@ -61,4 +61,4 @@ TEST(Cli, AbbreviatedOptionsAreNotGuessed) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::cli

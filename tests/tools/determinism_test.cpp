@@ -2,6 +2,11 @@
 // summary.json numbers across runs and thread counts. Only the fields that measure or describe the
 // run itself may differ: wall times (wall_seconds, timings), provenance (host, start time) and the
 // echoed --threads/--out.
+//
+// The study compared across thread counts must actually run work concurrently: Hooke-Jeeves
+// with a multi-start of more starts than threads, so that with --threads 2 two starts run at
+// once on worker threads and finish in an order that varies from run to run (a single COBYLA
+// start runs on one thread whatever --threads says, and would compare nothing).
 #include <unistd.h>
 
 #include <filesystem>
@@ -16,7 +21,7 @@
 
 #include "tests/support/run_command.h"
 
-namespace rfekit::tools {
+namespace rfekit::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -45,13 +50,18 @@ void StripRunFields(nlohmann::json& j) {
   }
 }
 
-// A short study (40 evaluations, no extra rigid optimisation, a 10-sde verification model).
+// Multi-start runs of the short study: more than any thread count compared below.
+constexpr int kStarts = 3;
+
+// A short study (Hooke-Jeeves, kStarts starts of 40 evaluations each, no extra rigid
+// optimisation, a 10-sde verification model).
 fs::path RunShortStudy(const std::string& name, int threads) {
   const fs::path out = fs::temp_directory_path() /
                        ("rfekit_determinism_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const auto r = RunRfekit("optimize --max-evaluations 40 --no-rigid --elements 10 --quiet --threads " +
-                           std::to_string(threads) + " --out '" + out.string() + "'");
+  const auto r = RunRfekit("optimize --method hooke-jeeves --starts " + std::to_string(kStarts) +
+                           " --seed 7 --max-evaluations 40 --no-rigid --elements 10 --quiet "
+                           "--threads " + std::to_string(threads) + " --out '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
 }
@@ -64,9 +74,18 @@ TEST(Determinism, OptimizeGivesIdenticalResultsAcrossRunsAndThreadCounts) {
     ASSERT_TRUE(fs::exists(dir / "summary.json")) << dir;
     summaries.push_back(nlohmann::json::parse(ReadAll(dir / "summary.json")));
   }
+  // The runs are what they claim: Hooke-Jeeves, every start run (starts > threads).
+  for (const auto& s : summaries) {
+    EXPECT_EQ(s["method"], "hooke-jeeves");
+    ASSERT_TRUE(s["optimisation"]["starts"].is_array());
+    EXPECT_EQ(s["optimisation"]["starts"].size(), static_cast<std::size_t>(kStarts));
+  }
+  EXPECT_EQ(summaries[1]["options"]["threads"], 2);
+  EXPECT_LT(summaries[1]["options"]["threads"].get<int>(), kStarts);
   // The decision vector (the optimal nodal values) first, explicitly, then every other number.
   ASSERT_TRUE(summaries[0].contains("decision"));
   ASSERT_GT(summaries[0]["decision"].size(), 0u);
+  EXPECT_EQ(summaries[1]["optimisation"]["best_start"], summaries[0]["optimisation"]["best_start"]);
   for (std::size_t i = 1; i < runs.size(); ++i) {
     SCOPED_TRACE(runs[i].string());
     EXPECT_EQ(summaries[i]["decision"], summaries[0]["decision"]);
@@ -122,4 +141,4 @@ TEST(Determinism, SimulateGivesIdenticalTrajectories) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::cli

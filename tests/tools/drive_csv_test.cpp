@@ -1,15 +1,19 @@
 // Drive CSV files: good files in all allowed shapes, and every bad one with file:line:column.
 
-#include "tools/drive_csv.h"
+#include "tools/io/drive_csv.h"
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tools/input_error.h"
+#include "tools/io/drive_input.h"
+#include "tools/io/input_error.h"
 
-namespace rfekit::tools {
+namespace rfekit::io {
 namespace {
 
 const std::filesystem::path kDataDir = RFEKIT_TEST_DATA_DIR;
@@ -17,7 +21,12 @@ const std::filesystem::path kDataDir = RFEKIT_TEST_DATA_DIR;
 TEST(DriveCsv, ReadsAGoodFileWithCommentsAndBlankLines) {
   const DriveCsv d = ReadDriveCsv(kDataDir / "drive_good.csv");
   EXPECT_EQ(d.t, (std::vector<double>{0.0, 1.125, 2.25, 9.0}));
-  EXPECT_EQ(d.value, (std::vector<double>{0.05, 0.05, 1.0, 0.7}));
+  ASSERT_EQ(d.columns.size(), 1u);
+  EXPECT_EQ(d.columns[0].name, "value");
+  EXPECT_EQ(d.columns[0].value, (std::vector<double>{0.05, 0.05, 1.0, 0.7}));
+  EXPECT_EQ(d.header_line, 2);
+  EXPECT_TRUE(d.kind.empty());  // no "# kind:" line
+  EXPECT_TRUE(d.variant.empty());
   EXPECT_EQ(d.line, (std::vector<int>{3, 5, 6, 7}));
   EXPECT_EQ(d.source, (kDataDir / "drive_good.csv").string());
 }
@@ -26,13 +35,14 @@ TEST(DriveCsv, ColumnsInEitherOrderWithSpacesCrlfAndExponents) {
   const DriveCsv d =
       ReadDriveCsvFromString("value , t\r\n  1.5e-1 ,0\r\n# mid comment\r\n-2, 3.5 \r\n");
   EXPECT_EQ(d.t, (std::vector<double>{0.0, 3.5}));
-  EXPECT_EQ(d.value, (std::vector<double>{0.15, -2.0}));
+  EXPECT_EQ(d.columns[0].value, (std::vector<double>{0.15, -2.0}));
+  EXPECT_EQ(d.columns[0].header_column, 1);
 }
 
 TEST(DriveCsv, NoTrailingNewlineIsFine) {
   const DriveCsv d = ReadDriveCsvFromString("t,value\n0,1\n1,2");
   EXPECT_EQ(d.t.size(), 2u);
-  EXPECT_EQ(d.value[1], 2.0);
+  EXPECT_EQ(d.columns[0].value[1], 2.0);
 }
 
 struct BadCsv {
@@ -162,7 +172,7 @@ TEST(DriveCsv, CheckCoversNamesTheRowThatFallsShort) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("d.csv:2:1: error: expected a first time t <= 0 s (the "
-                                         "drive must cover the lift [0, 9] s), found t = 0.5 s"),
+                                         "drive must cover the run [0, 9] s), found t = 0.5 s"),
               std::string::npos)
         << e.what();
   }
@@ -177,5 +187,145 @@ TEST(DriveCsv, CheckCoversNamesTheRowThatFallsShort) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Drives named by their channels, and the crane kind and drive variant they were made for.
+
+using ::testing::HasSubstr;
+
+std::string What(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(DriveCsv, ReadsTheColumnOfTheModelsChannel) {
+  const DriveCsv d = ReadDriveCsvFromString("t,torque\n0,0.5\n9,0.7\n", "d.csv", {"torque"});
+  ASSERT_EQ(d.columns.size(), 1u);
+  EXPECT_EQ(d.columns[0].name, "torque");
+  EXPECT_EQ(d.columns[0].value, (std::vector<double>{0.5, 0.7}));
+  // With a single channel its column may still be called `value` (files of earlier versions).
+  const DriveCsv v = ReadDriveCsvFromString("value,t\n0.5,0\n0.7,9\n", "v.csv", {"torque"});
+  EXPECT_EQ(v.columns[0].name, "torque");
+  EXPECT_EQ(v.columns[0].value, d.columns[0].value);
+  EXPECT_EQ(v.t, d.t);
+}
+
+TEST(DriveCsv, AColumnOfAnotherChannelNamesTheExpectedOnes) {
+  EXPECT_THAT(What([] { (void)ReadDriveCsvFromString("t,acceleration\n0,1\n9,2\n", "d.csv", {"torque"}); }),
+              HasSubstr("d.csv:1:3: error: expected a header with exactly the columns 't' (s) and "
+                      "'torque', found column 'acceleration'"));
+  EXPECT_THAT(What([] { (void)ReadDriveCsvFromString("t,torque\n0,1\n9,2\n", "d.csv", {"a", "b"}); }),
+              HasSubstr("d.csv:1:3: error: expected a header with exactly the columns 't' (s), 'a' "
+                      "and 'b', found column 'torque'"));
+  EXPECT_THAT(What([] { (void)ReadDriveCsvFromString("t,b\n0,1\n9,2\n", "d.csv", {"a", "b"}); }),
+              HasSubstr("d.csv:1:1: error: expected a header with exactly the columns 't' (s), 'a' "
+                      "and 'b', found no column 'a'"));
+}
+
+TEST(DriveCsv, SeveralChannelsInAnyOrderMayLeaveCellsEmpty) {
+  const DriveCsv d =
+      ReadDriveCsvFromString("t,b,a\n0,1,\n1,,2\n2,3,4\n", "d.csv", {"a", "b"});
+  ASSERT_EQ(d.columns.size(), 2u);  // in the order of the channels asked for
+  EXPECT_EQ(d.columns[0].name, "a");
+  EXPECT_EQ(d.columns[0].header_column, 5);
+  EXPECT_EQ(d.columns[1].name, "b");
+  EXPECT_EQ(d.columns[1].header_column, 3);
+  std::vector<double> t, v;
+  std::vector<int> lines;
+  d.Nodes(0, &t, &v, &lines);
+  EXPECT_EQ(t, (std::vector<double>{1.0, 2.0}));
+  EXPECT_EQ(v, (std::vector<double>{2.0, 4.0}));
+  EXPECT_EQ(lines, (std::vector<int>{3, 4}));
+  d.Nodes(1, &t, &v, &lines);
+  EXPECT_EQ(t, (std::vector<double>{0.0, 2.0}));
+  EXPECT_EQ(v, (std::vector<double>{1.0, 3.0}));
+  EXPECT_EQ(lines, (std::vector<int>{2, 4}));
+  // Each channel needs two nodes, and covers the run on its own.
+  EXPECT_THAT(What([] { (void)ReadDriveCsvFromString("t,a,b\n0,1,\n1,2,3\n", "d.csv", {"a", "b"}); }),
+              HasSubstr("d.csv:3:5: error: expected at least 2 nodes of column b, found 1 node"));
+  EXPECT_THAT(What([&] { CheckCovers(d, 0.0, 2.0); }),
+              HasSubstr("d.csv:3:1: error: expected a first time t <= 0 s of column a (the drive "
+                      "must cover the run [0, 2] s), found t = 1 s"));
+  // With one channel an empty cell is an error (no node would be a gap in the only drive).
+  EXPECT_THAT(What([] { (void)ReadDriveCsvFromString("t,a\n0,1\n1,\n", "d.csv", {"a"}); }),
+              HasSubstr("d.csv:3:3: error: expected a finite number in column a, found an empty cell"));
+}
+
+TEST(DriveCsv, KindAndVariantLinesBeforeTheHeaderAreRead) {
+  const DriveCsv d = ReadDriveCsvFromString(
+      "# rfekit drive file\n# kind: onshore\n#variant:  acceleration \nt,acceleration\n0,1\n"
+      "# kind: other (after the header: a plain comment)\n9,1\n",
+      "d.csv", {"acceleration"});
+  EXPECT_EQ(d.kind, "onshore");
+  EXPECT_EQ(d.kind_line, 2);
+  EXPECT_EQ(d.variant, "acceleration");
+  EXPECT_EQ(d.variant_line, 3);
+  EXPECT_EQ(d.header_line, 4);
+  EXPECT_EQ(d.line, (std::vector<int>{5, 7}));
+}
+
+TEST(DriveCsv, ADriveOfAnotherKindOrVariantIsRefusedAtItsLine) {
+  const DriveCsv d =
+      ReadDriveCsvFromString("# kind: onshore\n# variant: torque\nt,value\n0,1\n9,1\n", "d.csv");
+  EXPECT_NO_THROW(CheckDriveMatches(d, "onshore", "torque"));
+  try {
+    CheckDriveMatches(d, "onshore", "acceleration");
+    FAIL() << "a torque drive accepted for the acceleration variant";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.key(), "variant");
+    EXPECT_NE(std::string(e.what()).find(
+                  "d.csv:2:1: error: key 'variant': expected a drive of the acceleration variant "
+                  "(the one asked for), found a drive of the torque variant"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(e.hint().find("--variant torque"), std::string::npos) << e.hint();
+  }
+  EXPECT_THAT(What([&] { CheckDriveMatches(d, "offshore", "torque"); }),
+              HasSubstr("d.csv:1:1: error: key 'kind': expected a drive of the offshore crane, found "
+                      "a drive of the onshore crane"));
+  // Read for a kind and variant, the file is refused at its line before its columns are read:
+  // a `t,torque` drive asked for as an acceleration drive names the variant, not the column.
+  const std::string torque_drive = "# kind: onshore\n# variant: torque\nt,torque\n0,1\n9,1\n";
+  EXPECT_THAT(What([&] {
+                (void)ReadDriveCsvFromString(torque_drive, "d.csv", {"acceleration"}, "onshore",
+                                             "acceleration");
+              }),
+              HasSubstr("d.csv:2:1: error: key 'variant': expected a drive of the acceleration "
+                        "variant (the one asked for), found a drive of the torque variant"));
+  EXPECT_NO_THROW((void)ReadDriveCsvFromString(torque_drive, "d.csv", {"torque"}, "onshore", "torque"));
+  // An empty kind or variant is not checked.
+  EXPECT_NO_THROW(CheckDriveMatches(d, "", ""));
+  // A drive that records neither (hand-written, or of an earlier version) is not refused.
+  const DriveCsv plain = ReadDriveCsvFromString("t,value\n0,1\n9,1\n", "p.csv");
+  EXPECT_NO_THROW(CheckDriveMatches(plain, "offshore", "acceleration"));
+}
+
+TEST(DriveCsv, DriveCsvTextReadsBackExactly) {
+  const std::vector<DriveCsvChannel> one = {
+      {"torque", "m_N g r_b", {0.0, 1.125, 9.0}, {0.05, 1.0 / 3.0, 0.7}}};
+  const std::string text = DriveCsvText("onshore", "torque", one);
+  EXPECT_NE(text.find("\nt,torque\n"), std::string::npos) << text;
+  const DriveCsv d = ReadDriveCsvFromString(text, "t.csv", {"torque"});
+  EXPECT_EQ(d.kind, "onshore");
+  EXPECT_EQ(d.variant, "torque");
+  EXPECT_EQ(d.t, one[0].t);
+  EXPECT_EQ(d.columns[0].value, one[0].value);  // shortest round-trip numbers
+  // Channels on different nodes: one row per node time of any channel, empty cells elsewhere.
+  const std::vector<DriveCsvChannel> two = {{"a", "-", {0.0, 2.0}, {1.0, 2.0}},
+                                            {"b", "-", {0.0, 1.0, 2.0}, {3.0, 4.0, 5.0}}};
+  const DriveCsv r = ReadDriveCsvFromString(DriveCsvText("k", "v", two), "t.csv", {"a", "b"});
+  EXPECT_EQ(r.t, (std::vector<double>{0.0, 1.0, 2.0}));
+  for (int k = 0; k < 2; ++k) {
+    std::vector<double> t, v;
+    r.Nodes(k, &t, &v);
+    EXPECT_EQ(t, two[static_cast<size_t>(k)].t) << k;
+    EXPECT_EQ(v, two[static_cast<size_t>(k)].value) << k;
+  }
+}
+
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::io

@@ -1,19 +1,23 @@
 // Model files: examples load to the documented defaults, and every malformed input gives a
 // message naming file:line:col, the key, the expectation with its unit and what was found.
 
-#include "tools/model_file.h"
+#include "tools/io/model_file.h"
 
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "tools/input_error.h"
+#include "crane/onshore/onshore_crane.h"
+#include "tests/support/onshore.h"
+#include "tools/io/crane_kinds.h"
+#include "tools/io/input_error.h"
 
-namespace rfekit::tools {
+namespace rfekit::io {
 namespace {
 
 const std::filesystem::path kSourceDir = RFEKIT_SOURCE_DIR;
@@ -46,7 +50,7 @@ void ExpectSameBoom(const rfe::BeamSpec& a, const rfe::BeamSpec& b) {
   }
 }
 
-void ExpectSameModel(const crane::OnshoreCraneParams& a, const crane::OnshoreCraneParams& b) {
+void ExpectSameModel(const crane::onshore::OnshoreCraneParams& a, const crane::onshore::OnshoreCraneParams& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.gravity, b.gravity);
   EXPECT_EQ(a.phi0, b.phi0);
@@ -92,19 +96,19 @@ void ExpectSameModel(const crane::OnshoreCraneParams& a, const crane::OnshoreCra
 }
 
 TEST(ModelFile, OnshoreExampleLoadsToTheStructDefaults) {
-  const auto loaded = LoadOnshoreModel(kSourceDir / "examples/onshore.toml");
-  ExpectSameModel(loaded, crane::OnshoreCraneParams{});
+  const auto loaded = test::LoadOnshoreParams(kSourceDir / "examples/onshore.toml");
+  ExpectSameModel(loaded, crane::onshore::OnshoreCraneParams{});
 }
 
 TEST(ModelFile, BuiltinModelIsTheOnshoreExample) {
   // The embedded text is the file itself (an empty text would also load to the defaults).
   EXPECT_EQ(std::string(kBuiltinModelToml), ReadInputFile(kSourceDir / "examples/onshore.toml"));
-  ExpectSameModel(LoadBuiltinOnshoreModel(), crane::OnshoreCraneParams{});
+  ExpectSameModel(test::LoadBuiltinOnshoreParams(), crane::onshore::OnshoreCraneParams{});
 }
 
 TEST(ModelFile, OnshoreExampleValuesAreTheProposalOfModels44) {
   // Independent of the struct: the numbers of MODELS.md 4.4 / DESIGN.md 5.1 typed in here.
-  const auto p = LoadOnshoreModel(kSourceDir / "examples/onshore.toml");
+  const auto p = test::LoadOnshoreParams(kSourceDir / "examples/onshore.toml");
   constexpr double kRoundOff = 1e-12;  // relative, decimal -> double conversions
   EXPECT_NEAR(p.phi0, std::numbers::pi / 3.0, kRoundOff);
   EXPECT_NEAR(p.deck.heave_phase, std::numbers::pi / 2.0, kRoundOff);
@@ -122,7 +126,7 @@ TEST(ModelFile, OnshoreExampleValuesAreTheProposalOfModels44) {
 }
 
 TEST(ModelFile, EmptyFileGivesTheDefaults) {
-  ExpectSameModel(LoadOnshoreModelFromString(""), crane::OnshoreCraneParams{});
+  ExpectSameModel(test::LoadOnshoreParamsFromString(""), crane::onshore::OnshoreCraneParams{});
 }
 
 TEST(ModelFile, BoomExampleLoads) {
@@ -143,7 +147,7 @@ TEST(ModelFile, BoomExampleLoads) {
 
 TEST(ModelFile, BeamSpecOfTheCraneExampleIsTheDefaultBoom) {
   ExpectSameBoom(LoadBeamSpec(kSourceDir / "examples/onshore.toml"),
-                 crane::OnshoreCraneParams::DefaultBoom());
+                 crane::onshore::OnshoreCraneParams::DefaultBoom());
 }
 
 TEST(ModelFile, ModelHasCraneTellsBoomFilesFromCraneFiles) {
@@ -153,14 +157,14 @@ TEST(ModelFile, ModelHasCraneTellsBoomFilesFromCraneFiles) {
 }
 
 TEST(ModelFile, IntegersAreAcceptedForFloats) {
-  const auto p = LoadOnshoreModelFromString("[load]\nmass = 5000\n[crane]\nphi0 = 45\n");
+  const auto p = test::LoadOnshoreParamsFromString("[load]\nmass = 5000\n[crane]\nphi0 = 45\n");
   EXPECT_EQ(p.load.mass, 5000.0);
   EXPECT_EQ(p.phi0, 45.0 * std::numbers::pi / 180.0);
 }
 
 TEST(ModelFile, ABoomTableDescribesTheWholeBoom) {
   // Several sections, point masses and section elements; absent keys take BeamSpec defaults.
-  const auto p = LoadOnshoreModelFromString(
+  const auto p = test::LoadOnshoreParamsFromString(
       "[boom]\nelements = 30\nsde_damping_time = 0.002\n"
       "[[boom.section]]\nlength = 20.0\nEI = 2e9\nmass_per_length = 300\nGJ = 1e8\n"
       "[[boom.section]]\nlength = 10.0\nEI = 1e9\nmass_per_length = 200\nelements = 12\n"
@@ -182,7 +186,7 @@ TEST(ModelFile, ABoomTableDescribesTheWholeBoom) {
 
 TEST(ModelFile, TheShortExampleOfTheDocsLoads) {
   // docs/model-files.md, "A short example".
-  const auto p = LoadOnshoreModelFromString(
+  const auto p = test::LoadOnshoreParamsFromString(
       "[crane]\nphi0 = 55.0\n[boom]\nelements = 24\ndamping_ratio = 0.02\n"
       "[[boom.section]]\nlength = 20.0\nEI = 2.0e9\nmass_per_length = 300.0\n"
       "[[boom.section]]\nlength = 10.0\nEI = 1.2e9\nmass_per_length = 200.0\n"
@@ -191,16 +195,130 @@ TEST(ModelFile, TheShortExampleOfTheDocsLoads) {
   EXPECT_EQ(p.boom.sections.size(), 2u);
   EXPECT_EQ(p.load.mass, 8000.0);
   EXPECT_EQ(p.deck.heave_amplitude, 0.5);
-  EXPECT_EQ(p.deck.mean_level, crane::DeckParams{}.mean_level);
+  EXPECT_EQ(p.deck.mean_level, crane::onshore::DeckParams{}.mean_level);
 }
 
 TEST(ModelFile, SplineAndAccelerationNodesAreRead) {
-  const auto p = LoadOnshoreModelFromString(
+  const auto p = test::LoadOnshoreParamsFromString(
       "[drive.torque]\ninterpolation = \"spline\"\n"
       "[drive.acceleration]\ninitial = [0.4, 0.4, 0.4, 0.4, 0, -0.4, -0.4, -0.4]\n");
-  EXPECT_EQ(p.torque_drive.interpolation, crane::DriveInterpolation::kCubicSpline);
+  EXPECT_EQ(p.torque_drive.interpolation, optim::DriveInterpolation::kCubicSpline);
   ASSERT_EQ(p.acceleration_drive.initial.size(), 8u);
   EXPECT_EQ(p.acceleration_drive.initial[5], -0.4);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The crane kind ([crane] kind, "onshore" by default) and the criteria tables ([objective],
+// [[constraint]]) that change the kind's default objective and constraints.
+
+TEST(ModelFile, TheKindIsOnshoreUnlessTheFileNamesAnother) {
+  const LoadedModel absent = LoadModelFromString("");
+  const LoadedModel given = LoadModelFromString("[crane]\nkind = \"onshore\"\n", "k.toml");
+  EXPECT_EQ(absent.crane->Kind(), "onshore");
+  EXPECT_EQ(given.crane->Kind(), "onshore");
+  ExpectSameModel(test::OnshoreParams(given), crane::onshore::OnshoreCraneParams{});
+  EXPECT_EQ(absent.source, "<string>");
+  EXPECT_EQ(given.source, "k.toml");
+  EXPECT_EQ(given.text, "[crane]\nkind = \"onshore\"\n");
+  const LoadedModel builtin = LoadBuiltinModel();
+  EXPECT_EQ(builtin.source, "built-in");
+  EXPECT_EQ(builtin.text, std::string(kBuiltinModelToml));
+  EXPECT_TRUE(builtin.crane->overrides().empty());
+}
+
+TEST(ModelFile, ObjectiveAndConstraintTablesChangeTheKindsCriteria) {
+  const LoadedModel m = LoadModelFromString(
+      "[objective]\nfunctional = \"rms\"\nchannel = \"rope_force\"\nwindow = \"[t_A, t_B)\"\n"
+      "[[constraint]]\nname = \"final_height\"\nmin = 1.5\nmargin = 0.05\n"
+      "[[constraint]]\nname = \"max_torque\"\nenabled = false\n"
+      "[[constraint]]\nname = \"max_sway\"\nfunctional = \"max_abs\"\nchannel = \"x_N\"\n"
+      "window = \"[t_R, 9.0]\"\nmax = 30.0\nscale = 0.5\ndescription = \"load sway\"\n");
+  for (const char* variant : {"torque", "acceleration"}) {
+    SCOPED_TRACE(variant);
+    const crane::Criteria defaults = m.crane->DefaultCriteria(variant);
+    const crane::Criteria c = m.crane->CriteriaFor(variant);
+    // The kind's own criteria are unchanged; the model file's apply on top of them.
+    EXPECT_EQ(defaults.objective.channel, "elongation_ratio");
+    EXPECT_EQ(c.objective.statistic, crane::Statistic::kRms);
+    EXPECT_EQ(c.objective.channel, "rope_force");
+    EXPECT_EQ(c.objective.window.begin, 0.0);
+    EXPECT_EQ(c.objective.window.end, 9.0);
+    EXPECT_TRUE(c.objective.window.end_open);
+    std::vector<std::string> names, expected;
+    for (const auto& k : c.constraints) names.push_back(k.name);
+    for (const auto& k : defaults.constraints) {
+      if (k.name != "max_torque") expected.push_back(k.name);
+    }
+    expected.push_back("max_sway");
+    EXPECT_EQ(names, expected);
+    const crane::ConstraintSpec& height = c.constraints.front();
+    ASSERT_EQ(height.name, "final_height");
+    EXPECT_EQ(height.bound, crane::Bound::kLower);
+    EXPECT_EQ(height.limit, 1.5);
+    EXPECT_EQ(height.margin, 0.05);
+    EXPECT_EQ(height.scale, defaults.constraints.front().scale);  // not given: the kind's
+    const crane::ConstraintSpec& sway = c.constraints.back();
+    EXPECT_EQ(sway.functional.statistic, crane::Statistic::kMaxAbs);
+    EXPECT_EQ(sway.functional.channel, "x_N");
+    EXPECT_EQ(sway.functional.window.begin, 3.0);  // t_R of the model
+    EXPECT_EQ(sway.functional.window.end, 9.0);
+    EXPECT_FALSE(sway.functional.window.end_open);
+    EXPECT_EQ(sway.bound, crane::Bound::kUpper);
+    EXPECT_EQ(sway.limit, 30.0);
+    EXPECT_EQ(sway.scale, 0.5);
+    EXPECT_EQ(sway.unit, "m");  // the channel's
+    EXPECT_EQ(sway.description, "load sway");
+  }
+  // What a study optimises on a model of this definition is the changed criteria.
+  const auto model = m.crane->Build({.form = crane::BoomForm::kRigid});
+  EXPECT_EQ(m.crane->Problem(*model).criteria.objective.channel, "rope_force");
+}
+
+// A crane kind registered at run time (as a program with its own crane would): a model file of
+// that kind may have the kind's tables and not the onshore crane's, and the other way round.
+// Its loader reads its own [widget] table and, to have a definition to return, the onshore
+// crane's defaults.
+void RegisterWidgetKind() {
+  CraneKindEntry existing;
+  if (FindCraneKind("test_widget", &existing)) return;
+  RegisterCraneKind(
+      {"test_widget", "a test kind with a [widget] table", {"widget"},
+       [](const crane::ParameterTable& root, const rfe::BeamSpec* boom) {
+         const auto widget = root.Subtable("widget", {"size"});
+         (void)widget->Real("size", 1.0, crane::NumberRule::Positive("m"));
+         return crane::onshore::LoadOnshoreCrane(root, boom);
+       }});
+}
+
+TEST(ModelFile, TheRootTablesAreThoseOfTheKind) {
+  RegisterWidgetKind();
+  EXPECT_NO_THROW((void)LoadModelFromString("[crane]\nkind = \"test_widget\"\n[widget]\nsize = 2.0\n"));
+  const auto what = [](const char* text) -> std::string {
+    try {
+      (void)LoadModelFromString(text);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_NE(what("[crane]\nkind = \"test_widget\"\n[load]\nmass = 1.0\n")
+                .find("<string>:3:2: error: key 'load': expected a known top-level table, found "
+                      "an unknown key"),
+            std::string::npos);
+  EXPECT_NE(what("[widget]\nsize = 2.0\n")
+                .find("<string>:1:2: error: key 'widget': expected a known top-level table, found "
+                      "an unknown key"),
+            std::string::npos);
+  EXPECT_NE(what("[crane]\nkind = \"test_widget\"\n[widget]\nsize = -2.0\n")
+                .find("<string>:4:8: error: key 'widget.size': expected a positive number (m), "
+                      "found -2.0"),
+            std::string::npos);
+  // Registering a taken name is a programming error.
+  EXPECT_THROW(RegisterCraneKind({"onshore", "again", {}, [](const crane::ParameterTable& root,
+                                                             const rfe::BeamSpec* boom) {
+                                    return crane::onshore::LoadOnshoreCrane(root, boom);
+                                  }}),
+               std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -371,6 +489,61 @@ const BadCase kBadCases[] = {
     {"TrapezoidTooSteep", "[drive.acceleration]\nrope_speed = 5.0\n",
      "<string>:2:14: error: key 'drive.acceleration.rope_speed': expected a rope speed whose "
      "trapezoid drum accelerations"},
+    {"UnknownKind", "[crane]\nkind = \"offshore\"\n",
+     "<string>:2:8: error: key 'crane.kind': expected one of \"onshore\"", "did you mean 'onshore'?"},
+    {"KindNotAString", "[crane]\nkind = 3\n",
+     "<string>:2:8: error: key 'crane.kind': expected one of \"onshore\"", nullptr},
+    {"CraneNotATable", "crane = \"onshore\"\n",
+     "<string>:1:9: error: key 'crane': expected a table [crane], found \"onshore\" (a string)"},
+    {"ObjectiveUnknownChannel", "[objective]\nfunctional = \"max\"\nchannel = \"rope_forc\"\n",
+     "<string>:3:11: error: key 'objective.channel': expected an output channel of the onshore "
+     "crane (phi, ",
+     "did you mean 'rope_force'?"},
+    {"ObjectiveUnknownFunctional", "[objective]\nfunctional = \"maximum\"\nchannel = \"y_N\"\n",
+     "<string>:2:14: error: key 'objective.functional': expected one of \"max\", \"min\", "
+     "\"max_abs\", \"value_at\", \"abs_value_at\", \"rms\", \"integral\", found \"maximum\" (a "
+     "string)",
+     "did you mean 'max'?"},
+    {"ObjectiveWithoutFunctional", "[objective]\nchannel = \"rope_force\"\n",
+     "<string>:1:1: error: key 'objective.functional': expected one of "},
+    {"ObjectiveWindowForValueAt",
+     "[objective]\nfunctional = \"value_at\"\nchannel = \"y_N\"\nwindow = \"[t_A, t_B]\"\n",
+     "<string>:4:10: error: key 'objective.window': expected no window for value_at (give at), "
+     "found a window"},
+    {"ObjectiveUnknownNamedTime",
+     "[objective]\nfunctional = \"max\"\nchannel = \"y_N\"\nwindow = \"[t_A, t_Q]\"\n",
+     "<string>:4:10: error: key 'objective.window': expected an interval \"[from, to]\" or "
+     "\"[from, to)\" of times in s or named times of the crane (t_A, t_R, t_H, t_B), found "
+     "\"[t_A, t_Q]\" (a string)",
+     "'t_Q' is neither a number nor a named time"},
+    {"NewConstraintWithoutBound",
+     "[[constraint]]\nname = \"max_sway\"\nfunctional = \"max_abs\"\nchannel = \"x_N\"\n",
+     "<string>:1:1: error: key 'constraint[0].max': expected a bound max = ... or min = ... for a "
+     "new constraint, found nothing"},
+    {"NewConstraintWithoutFunctional", "[[constraint]]\nname = \"max_sway\"\nmax = 1.0\n",
+     "<string>:1:1: error: key 'constraint[0].functional': expected a functional and channel for "
+     "a new constraint (the onshore crane's own constraints: final_height, final_rope_speed, "
+     "max_torque, min_torque), found nothing"},
+    {"DisablingAnUnknownConstraint", "[[constraint]]\nname = \"final_heigth\"\nenabled = false\n",
+     "<string>:2:8: error: key 'constraint[0].name': expected the name of one of the crane's "
+     "constraints to disable (final_height, final_rope_speed, max_torque, min_torque), found "
+     "\"final_heigth\"",
+     "did you mean 'final_height'?"},
+    {"ConstraintWithBothBounds", "[[constraint]]\nname = \"final_height\"\nmin = 1.0\nmax = 2.0\n",
+     "<string>:3:7: error: key 'constraint[0].min': expected one of max (value <= max) and min "
+     "(value >= min), found both"},
+    {"ConstraintNamedTwice",
+     "[[constraint]]\nname = \"final_height\"\nmin = 1.0\n[[constraint]]\nname = \"final_height\"\n"
+     "min = 2.0\n",
+     "<string>:5:8: error: key 'constraint[1].name': expected a name not used by another "
+     "[[constraint]], found \"final_height\""},
+    {"ConstraintZeroScale", "[[constraint]]\nname = \"final_height\"\nscale = 0.0\n",
+     "<string>:3:9: error: key 'constraint[0].scale': expected a positive number (unit of the "
+     "value), found 0.0"},
+    {"ConstraintUnknownKey", "[[constraint]]\nname = \"final_height\"\ncolour = 1\n",
+     "<string>:3:1: error: key 'constraint[0].colour': expected a known key of [[constraint]], "
+     "found an unknown key",
+     "known keys: name, functional"},
     {"SyntaxError", "[load]\nmass = = 3\n",
      "<string>:2:8: error: invalid TOML: Error while parsing"},
     {"SyntaxDuplicateKey", "[load]\nmass = 1.0\nmass = 2.0\n",
@@ -394,7 +567,7 @@ TEST_P(BadModel, ThrowsInputErrorWithPositionKeyAndExpectation) {
     if (c.loader == Loader::kBeam) {
       (void)LoadBeamSpecFromString(c.toml);
     } else {
-      (void)LoadOnshoreModelFromString(c.toml);
+      (void)LoadModelFromString(c.toml);
     }
     FAIL() << "no error for:\n" << c.toml;
   } catch (const InputError& e) {
@@ -447,7 +620,7 @@ TEST_P(BadModelFile, NamesTheFileLineAndKey) {
   const std::filesystem::path path = kDataDir / "bad" / GetParam().file;
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   try {
-    (void)LoadOnshoreModel(path);
+    (void)LoadModel(path);
     FAIL() << "no error for " << path;
   } catch (const InputError& e) {
     const std::string expected = path.string() + ":" + GetParam().fragment;
@@ -467,7 +640,7 @@ INSTANTIATE_TEST_SUITE_P(ModelFile, BadModelFile, ::testing::ValuesIn(kBadFiles)
 
 TEST(ModelFile, MissingFileIsAnInputError) {
   try {
-    (void)LoadOnshoreModel(kDataDir / "bad" / "no_such_file.toml");
+    (void)LoadModel(kDataDir / "bad" / "no_such_file.toml");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_file.toml: error: expected a readable file, "
@@ -479,7 +652,7 @@ TEST(ModelFile, MissingFileIsAnInputError) {
 
 TEST(ModelFile, ErrorFieldsAreFilledSeparately) {
   try {
-    (void)LoadOnshoreModelFromString("[load]\nmass = -2.0\n", "my.toml");
+    (void)LoadModelFromString("[load]\nmass = -2.0\n", "my.toml");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "my.toml");
@@ -527,4 +700,4 @@ TEST(InputError, NumbersAreWrittenTheWayTomlWritesThem) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::io

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "tools/output.h"
-#include "tools/report.h"
+#include "tools/io/output.h"
+#include "tools/io/report.h"
 
-namespace rfekit::tools {
+namespace rfekit::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -129,4 +129,4 @@ TEST(Report, EscapesTextAndEmbedsFigures) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::io

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "tools/plot.h"
+#include "tools/io/plot.h"
 
-namespace rfekit::tools {
+namespace rfekit::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -59,4 +59,4 @@ TEST(Plot, EmptySpecIsAnErrorNotAFile) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::io

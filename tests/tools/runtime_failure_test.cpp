@@ -25,7 +25,7 @@
 
 #include "tests/support/run_command.h"
 
-namespace rfekit::tools {
+namespace rfekit::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -108,10 +108,9 @@ TEST(RuntimeFailure, Rk4StabilityLimitIsPredictedFromTheHighestFrequencyOfTheMod
   fs::remove_all(out);
 }
 
-// DISABLED (bug in tools/simulate_command.cpp, reported to the lead): without --drive the
-// initial drive is simulated inside OnshoreDriveProblem's constructor, which throws on the
-// divergence before the RK4 stability warning is printed; the issue asks for the prediction to
-// be reported before integrating.
+// Without --drive (the model's initial drive) the RK4 stability prediction is reported before
+// integrating, as the issue asks (it used to be lost when building the drive problem simulated
+// the initial drive and threw on the divergence first).
 TEST(RuntimeFailure, StabilityLimitIsReportedBeforeIntegratingTheInitialDrive) {
   const fs::path out = FreshDir("limit_initial");
   const CommandResult r =
@@ -122,9 +121,9 @@ TEST(RuntimeFailure, StabilityLimitIsReportedBeforeIntegratingTheInitialDrive) {
   fs::remove_all(out);
 }
 
-// DISABLED (bug in tools/simulate_command.cpp, reported to the lead): a failed simulate run
-// replaces summary.json and trajectory.csv of an earlier successful run in the same folder by
-// its failure record; issue 7 asks that a failed run leave earlier results intact.
+// A failed simulate run writes nothing: summary.json and trajectory.csv of an earlier successful
+// run in the same folder stay as they were (issue 7; failed runs used to replace them by their
+// failure record).
 TEST(RuntimeFailure, FailedRunLeavesEarlierResultsIntact) {
   const fs::path out = FreshDir("keep");
   ASSERT_EQ(RunRfekit("simulate --boom rigid --quiet --out '" + out.string() + "'").exit_code, 0);
@@ -266,4 +265,4 @@ TEST(Interrupt, KilledStudyLeavesEarlierOrCompleteResultsAndNoTemporaries) { Kil
 TEST(Interrupt, KilledStudyLeavesNoFigureTemporaries) { KillSweep(true); }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::cli

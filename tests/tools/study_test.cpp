@@ -6,16 +6,20 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "crane/onshore/onshore_model.h"
+#include "tests/support/onshore.h"
 #include "tests/support/run_command.h"
-#include "tools/model_file.h"
-#include "tools/onshore_problem.h"
-#include "tools/onshore_study.h"
+#include "tools/io/model_file.h"
+#include "tools/study/crane_problem.h"
+#include "tools/study/solve.h"
 
-namespace rfekit::tools {
+namespace rfekit::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -70,34 +74,77 @@ TEST(Study, ShortLiftEndToEndWritesTheContract) {
   EXPECT_EQ(v["elements"], 10);
   // The replay differs from the reduced model by the modal truncation only.
   EXPECT_LT(v["relative_difference"].get<double>(), 0.05);
+  // The library gives the same study: Solve with the options the command line set.
+  const io::LoadedModel file = io::LoadModel(kShortLift);
+  StudyOptions options;
+  options.max_evaluations = 40;
+  options.optimise_rigid_too = false;
+  options.threads = 2;
+  StudySummary summary;
+  Solve(options, Study{file.crane.get(), std::nullopt}, &summary);
+  ASSERT_TRUE(summary.ok) << summary.message;
+  EXPECT_EQ(summary.kind, "onshore");
+  EXPECT_EQ(summary.variant, "torque");
+  EXPECT_TRUE(summary.rigid_optimal.name.empty());  // not asked for
+  const CaseResult& main = summary.main;
+  EXPECT_EQ(main.initial.result.objective, s["objective_initial"].get<double>());
+  EXPECT_EQ(main.optimal.result.objective, s["objective_optimal"].get<double>());
+  ASSERT_EQ(main.optimal.decision.size(), 5);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(main.optimal.decision[i], s["decision"][i].get<double>()) << i;
+  EXPECT_EQ(main.verification.result.objective, v["objective"].get<double>());
+  EXPECT_EQ(main.relative_difference, v["relative_difference"].get<double>());
+  EXPECT_EQ(main.full_elements, 10);
+  EXPECT_FALSE(main.optimal.trajectory.empty());  // Solve records the trajectories
+  EXPECT_FALSE(main.verification.trajectory.empty());
   // drive.csv is the optimum's nodes and reads back through simulate --drive to the same Omega.
   const auto replay = RunRfekit("simulate '" + kShortLift + "' --drive '" + (out / "drive.csv").string() +
                                 "' --quiet --out '" + (out / "replay").string() + "'");
   ASSERT_EQ(replay.exit_code, 0) << replay.output;
   const auto rs = ReadJson(out / "replay" / "summary.json");
   EXPECT_NEAR(rs["objective"].get<double>(), s["objective_optimal"].get<double>(), 1e-12);
+  // drive.csv records the crane kind and drive variant it was made for and names its channel
+  // (`t,torque`), so that a command of another variant refuses it instead of misreading its unit.
+  std::ifstream drive_in(out / "drive.csv");
+  const std::string drive((std::istreambuf_iterator<char>(drive_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(drive.find("\n# kind: onshore\n"), std::string::npos) << drive;
+  EXPECT_NE(drive.find("\n# variant: torque\n"), std::string::npos) << drive;
+  EXPECT_NE(drive.find("\nt,torque\n"), std::string::npos) << drive;
+  const fs::path wrong = out / "wrong_variant";
+  const auto refused = RunRfekit("simulate '" + kShortLift + "' --variant acceleration --drive '" +
+                                 (out / "drive.csv").string() + "' --quiet --out '" +
+                                 wrong.string() + "'");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_EQ(refused.output.rfind((out / "drive.csv").string() + ":3:1: error: key 'variant': "
+                                 "expected a drive of the acceleration variant", 0),
+            0u)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(wrong));
   fs::remove_all(out);
 }
 
 TEST(Study, AccelerationVariantStopsTheDrumExactly) {
-  const auto params = LoadOnshoreModel(kShortLift);
-  crane::OnshoreCraneOptions options;
-  options.form = crane::BoomForm::kRigid;
-  options.variant = crane::DriveVariant::kAcceleration;
-  const crane::OnshoreCrane crane(params, options);
-  const OnshoreDriveProblem problem(crane, OnshoreProblemOptions{});
+  const io::LoadedModel file = io::LoadModel(kShortLift);
+  const crane::CraneDefinition& definition = *file.crane;
+  const auto params = test::OnshoreParams(file);
+  crane::ModelOptions form;
+  form.form = crane::BoomForm::kRigid;
+  form.variant = crane::onshore::kAccelerationVariant;
+  const auto model = definition.Build(form);
+  const CraneProblem problem(*model, definition.Problem(*model), ProblemOptions{});
   // One decision fewer than nodes: the drum stop (19) eliminates the steady value.
-  EXPECT_EQ(problem.Problem().NumVariables(), problem.Layout().DecisionSize() - 1);
+  EXPECT_EQ(problem.Problem().NumVariables(), problem.Parameterisation().FullSize() - 1);
   // Any optimiser point expands to a drive whose integral over the lift is zero.
   Eigen::VectorXd x = problem.InitialPoint();
   x.setLinSpaced(x.size(), 0.3, -0.4);
   const Eigen::VectorXd decision = problem.FullDecision(x);
-  const optim::DriveFunction f = problem.DriveOf(decision);
-  EXPECT_NEAR(f.Integral(params.lift.t_B), 0.0, 1e-12);
-  StudyRun run = SimulateDecision(problem, crane, decision, {}, "test", "rigid");
+  const std::vector<optim::DriveFunction> drives = problem.DrivesOf(decision);
+  ASSERT_EQ(drives.size(), 1u);
+  EXPECT_NEAR(drives[0].Integral(params.lift.t_B), 0.0, 1e-12);
+  const StudyRun run = SimulateDrives(*model, problem.Criteria(), drives, {}, "test", false);
   ASSERT_TRUE(run.result.ok) << run.result.integration.message;
   // RK4 integrates the piecewise-linear alpha'' exactly where steps align with the nodes.
-  EXPECT_NEAR(run.result.final_rope_speed, 0.0, 1e-9);
+  ASSERT_NE(run.result.Metric("final_rope_speed"), nullptr);
+  EXPECT_NEAR(run.result.MetricOr("final_rope_speed"), 0.0, 1e-9);
 }
 
 TEST(Study, OptionsAreValidated) {
@@ -116,4 +163,4 @@ TEST(Study, OptionsAreValidated) {
 }
 
 }  // namespace
-}  // namespace rfekit::tools
+}  // namespace rfekit::study

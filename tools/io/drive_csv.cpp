@@ -272,8 +272,8 @@ void CheckDriveMatches(const DriveCsv& csv, std::string_view kind, std::string_v
     throw InputError(csv.source, csv.variant_line, 1, "variant",
                      "a drive of the " + std::string(variant) + " variant (the one asked for)",
                      "a drive of the " + csv.variant + " variant",
-                     "run with --variant " + csv.variant + ", or give a " + std::string(variant) +
-                         " drive");
+                     "run with --variant " + csv.variant + ", or give a drive of the " +
+                         std::string(variant) + " variant");
   }
 }
 

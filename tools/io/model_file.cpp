@@ -547,14 +547,22 @@ crane::TimeWindow ReadWindow(const TableView& t, const std::vector<crane::NamedT
   return w;
 }
 
+// 'one of "max", "min", ...'
+std::string FunctionalNames() {
+  std::string s = "one of";
+  for (size_t i = 0; i < kFunctionalNames.size(); ++i) {
+    s += (i == 0 ? " \"" : ", \"") + kFunctionalNames[i] + "\"";
+  }
+  return s;
+}
+
 // The functional of an [objective] or [[constraint]] table, when it gives one.
 std::optional<crane::FunctionalSpec> ReadFunctional(const TableView& t,
                                                     const crane::CraneDefinition& definition) {
   const bool any = t.Has("functional") || t.Has("channel") || t.Has("window") || t.Has("at");
   if (!any) return std::nullopt;
   if (!t.Has("functional")) {
-    t.FailMissing("functional", "one of \"" + TableView::Join(kFunctionalNames) +
-                                    "\" with channel (and window or at)");
+    t.FailMissing("functional", FunctionalNames() + " with channel (and window or at)");
   }
   const int statistic = t.Choice("functional", 0, kFunctionalNames);
   const crane::ChannelTable& outputs = definition.Outputs();
@@ -592,8 +600,7 @@ void ReadCriteria(Context& context, const TableView& top, crane::CraneDefinition
   if (objective.present()) {
     overrides.objective = ReadFunctional(objective, *definition);
     if (!overrides.objective) {
-      objective.FailMissing("functional", "one of \"" + TableView::Join(kFunctionalNames) +
-                                              "\" with channel (and window or at)");
+      objective.FailMissing("functional", FunctionalNames() + " with channel (and window or at)");
     }
   }
   std::set<std::string> defaults;  // the kind's constraint names, in any variant

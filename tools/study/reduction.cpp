@@ -74,8 +74,20 @@ ModelRun RunModel(const crane::CraneModel& model, const crane::Criteria& criteri
   *rows = crane::Trajectory(model.Outputs());
   crane::TrajectoryRecorder sink(rows);
   crane::SimulationOptions simulation;  // kDefault: the integrator the model needs
+  const bool reduced = model.Form() != crane::BoomForm::kFull;
+  // A reduced model whose fastest rate is beyond RK4's stability limit at the model's step would
+  // run "unstable but finite" (a wrong answer without a NaN): run it at its stability-limited step
+  // from the start.
+  if (reduced && model.HighestFrequency() * model.DefaultStep() > crane::kRk4StabilityLimit) {
+    simulation.integrator = crane::IntegratorKind::kRk4;
+    simulation.dt = StabilityLimitedRk4Step(model, drives);
+    run.warnings.push_back("RK4 at the model's step " + std::to_string(model.DefaultStep()) +
+                           " s is beyond the stability limit of its fastest rate " +
+                           std::to_string(model.HighestFrequency()) + " 1/s; run at the " +
+                           "stability-limited step " + std::to_string(simulation.dt) + " s");
+  }
   crane::SimulationResult recorded = simulator.Run(drives, simulation, &sink);
-  if (!recorded.ok && model.Form() != crane::BoomForm::kFull) {
+  if (!recorded.ok && reduced && simulation.dt == 0.0) {
     simulation.integrator = crane::IntegratorKind::kRk4;
     simulation.dt = StabilityLimitedRk4Step(model, drives);
     run.warnings.push_back("RK4 at the model's step " + std::to_string(model.DefaultStep()) +
