@@ -66,6 +66,7 @@ struct BadFile {
   const char* key;
   const char* expected;
   const char* found;
+  const char* options = "";  // more options of the command
 };
 
 const BadFile kBadFiles[] = {
@@ -150,8 +151,11 @@ const BadFile kBadFiles[] = {
      "t = 5 s"},
     // Drive CSV files made for another crane kind or drive variant (their `# kind:` and
     // `# variant:` lines before the header).
+    // (Without --variant a command takes the drive's own variant: the mistake is to ask for
+    // another one.)
     {"drive_other_variant.csv", "3:1", "variant",
-     "a drive of the torque variant (the one asked for)", "a drive of the acceleration variant"},
+     "a drive of the torque variant (the one asked for)", "a drive of the acceleration variant",
+     " --variant torque"},
     {"drive_other_kind.csv", "2:1", "kind", "a drive of the onshore crane",
      "a drive of the offshore crane"},
 };
@@ -166,7 +170,7 @@ TEST_P(BadInputFile, ExitsTwoWithOneMessageNamingFileLineKeyExpectedAndFound) {
   ASSERT_TRUE(fs::exists(path)) << path;
   const fs::path out = FreshOutDir(fs::path(c.file).stem().string());
   const std::string args = IsCsv(c.file)
-                               ? "simulate --quiet --drive '" + path.string() + "' --out '" + out.string() + "'"
+                               ? "simulate --quiet --drive '" + path.string() + "' --out '" + out.string() + "'" + c.options
                                : "simulate '" + path.string() + "' --quiet --out '" + out.string() + "'";
   const CommandResult r = RunWithTimeout(args);
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -147,6 +147,23 @@ TEST(Study, AccelerationVariantStopsTheDrumExactly) {
   EXPECT_NEAR(run.result.MetricOr("final_rope_speed"), 0.0, 1e-9);
 }
 
+// A drive file that records its variant is run in it when --variant is not given: a drum
+// acceleration is never read as a torque.
+TEST(Study, SimulateTakesTheDriveFilesVariant) {
+  const fs::path dir = fs::temp_directory_path() / "rfekit_study_variant";
+  fs::create_directories(dir);
+  const fs::path drive = dir / "drive.csv";
+  std::ofstream(drive) << "# kind: onshore\n# variant: acceleration\nt,acceleration\n0,0.5\n1.5,0\n3,-0.5\n";
+  const fs::path out = dir / "out";
+  const auto r = RunRfekit("simulate '" + kShortLift + "' --boom rigid --drive '" + drive.string() +
+                           "' --quiet --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(summary["variant"], "acceleration");
+  EXPECT_EQ(summary["options"]["variant"], "acceleration");
+  fs::remove_all(dir);
+}
+
 TEST(Study, OptionsAreValidated) {
   StudyOptions o;
   std::string error;

@@ -30,7 +30,7 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
         .Integer("modes", "modal coordinates m (--boom modal; 0 = rigid)", 3);
   }
   options.Text("variant", "drive variant of the crane kind (e.g. torque or acceleration; "
-                          "default: the kind's first)", "")
+                          "default: the --drive file's, else the kind's first)", "")
       .Text("drive", verify ? "drive CSV (required): t and one column per drive channel, in the "
                               "channels' units (written by rfekit optimize as drive.csv)"
                             : "drive CSV (t and one column per drive channel); default: the "
@@ -62,7 +62,14 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   } else {
     form = ParseForm(parsed, crane, /*allow_full=*/true);
   }
-  form.variant = ParseVariant(crane, parsed.Text("variant"));
+  // A drive file that records its variant is run in it unless --variant says otherwise (and a
+  // contradicting --variant is refused when the file is read).
+  std::string variant = parsed.Text("variant");
+  if (variant.empty() && parsed.Has("drive")) {
+    const io::DriveCsv meta = io::ReadDriveCsvMetadata(parsed.Text("drive"));
+    if (meta.kind.empty() || meta.kind == crane.Kind()) variant = meta.variant;
+  }
+  form.variant = ParseVariant(crane, variant);
 
   const auto start = std::chrono::steady_clock::now();
   const auto model = crane.Build(form);

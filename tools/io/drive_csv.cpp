@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <limits>
 #include <utility>
@@ -70,7 +71,42 @@ std::optional<double> ParseNumber(const std::string& text, std::string* problem)
   return v;
 }
 
+// "# kind: x" / "# variant: y" (the text after '#') into the drive's kind / variant.
+void ReadMetadata(std::string_view comment_text, int line_number, DriveCsv* drive) {
+  const std::string comment(comment_text);
+  const auto colon = comment.find(':');
+  if (colon == std::string::npos) return;
+  const auto trim = [](std::string v) {
+    const auto a = v.find_first_not_of(" \t");
+    const auto b = v.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+  };
+  const std::string key = trim(comment.substr(0, colon));
+  const std::string value = trim(comment.substr(colon + 1));
+  if (key == "kind") {
+    drive->kind = value;
+    drive->kind_line = line_number;
+  } else if (key == "variant") {
+    drive->variant = value;
+    drive->variant_line = line_number;
+  }
+}
+
 }  // namespace
+
+DriveCsv ReadDriveCsvMetadata(const std::filesystem::path& path) {
+  DriveCsv drive;
+  drive.source = path.string();
+  std::istringstream in(ReadInputFile(path));
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    if (line[first] != '#') break;  // the header: the metadata ends
+    ReadMetadata(std::string_view(line).substr(first + 1), number, &drive);
+  }
+  return drive;
+}
 
 DriveCsv ReadDriveCsvFromString(std::string_view text, std::string_view source_name,
                                 const std::vector<std::string>& channels, std::string_view kind,
@@ -111,27 +147,7 @@ DriveCsv ReadDriveCsvFromString(std::string_view text, std::string_view source_n
     const std::size_t first = line.find_first_not_of(" \t");
     if (first == std::string_view::npos) continue;  // blank
     if (line[first] == '#') {  // comment; "# kind: x" / "# variant: x" before the header
-      if (drive.header_line == 0) {
-        const std::string comment(line.substr(first + 1));
-        const auto colon = comment.find(':');
-        if (colon != std::string::npos) {
-          std::string key = comment.substr(0, colon), value = comment.substr(colon + 1);
-          const auto trim = [](std::string& v) {
-            const auto a = v.find_first_not_of(" \t");
-            const auto b = v.find_last_not_of(" \t");
-            v = a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
-          };
-          trim(key);
-          trim(value);
-          if (key == "kind") {
-            drive.kind = value;
-            drive.kind_line = line_number;
-          } else if (key == "variant") {
-            drive.variant = value;
-            drive.variant_line = line_number;
-          }
-        }
-      }
+      if (drive.header_line == 0) ReadMetadata(line.substr(first + 1), line_number, &drive);
       continue;
     }
 

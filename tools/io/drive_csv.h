@@ -55,6 +55,10 @@ DriveCsv ReadDriveCsvFromString(std::string_view text, std::string_view source_n
                                 const std::vector<std::string>& channels = {"value"},
                                 std::string_view kind = {}, std::string_view variant = {});
 
+// Only the `# kind:` / `# variant:` lines of a drive file (no columns read): e.g. to take the
+// variant of a drive the user did not name. Throws InputError when the file cannot be read.
+DriveCsv ReadDriveCsvMetadata(const std::filesystem::path& path);
+
 // Throws InputError at the file's `# kind:` / `# variant:` line when it records a crane kind or
 // drive variant other than the given ones (empty: not checked); a drive of another unit would
 // otherwise be misread.
