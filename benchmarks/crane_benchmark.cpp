@@ -1,5 +1,5 @@
-// Timing of the onshore crane (DESIGN.md 8): one right-hand-side evaluation and one default 9 s
-// lift with the reference optimum torque drive, for the rigid boom (m = 0), m = 3 modes (RK4 at
+// Timing of the onshore crane (docs/benchmarks.md): one right-hand-side evaluation and one default
+// 9 s lift with the reference optimum torque drive, for the rigid boom (m = 0), m = 3 modes (RK4 at
 // 1 ms) and the full RFE model at 20, 100, 500 elements (CVODE BDF, the integrator it needs).
 #include <benchmark/benchmark.h>
 

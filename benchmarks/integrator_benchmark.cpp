@@ -1,4 +1,4 @@
-// Integrator throughput (DESIGN.md section 8). Run:
+// Integrator throughput (docs/benchmarks.md). Run:
 //   build/release/benchmarks/integrator_benchmark
 //
 //   BM_Rk4LinearSystem14   RK4 on x' = A x, 14 states (the size of a reduced crane model), 9000

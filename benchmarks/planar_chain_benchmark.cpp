@@ -13,7 +13,7 @@
 
 namespace {
 
-// The built-in model's boom (MODELS.md 4.4) divided into n segments.
+// The built-in model's boom (docs/onshore-crane.md) divided into n segments.
 rfekit::rfe::RfeModel Boom(int n) {
   rfekit::rfe::BeamSpec spec = rfekit::crane::onshore::OnshoreCraneParams::DefaultBoom();
   spec.elements = n;

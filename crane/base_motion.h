@@ -1,5 +1,5 @@
 #pragma once
-// Prescribed motions of a crane's surroundings (DESIGN.md 5): the heave of a ship deck,
+// Prescribed motions of a crane's surroundings (docs/onshore-crane.md): the heave of a ship deck,
 // y(t) = mean + amplitude sin(frequency t + phase) (paper eq. 15). Header-only.
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // The boom in its three forms behind PlanarBoomBody: the reduced form (rigid or floating-frame
-// modal boom, MODELS.md 3.2 as written out in docs/onshore-crane.md; templated on the number of
+// modal boom, docs/rfe-model.md sec. 6 and docs/onshore-crane.md; templated on the number of
 // modes so that m <= 6 runs on fixed-size Eigen types) and the full form (rfe's planar chain in
 // joint coordinates, O(n) articulated-body recursion).
 #include "crane/boom.h"
@@ -46,6 +46,7 @@ class ReducedBoom final : public PlanarBoomBody {
     omega2_ = b.omega.array().square().matrix();
     C_ = b.damping;
     hh_ = h_.squaredNorm();
+    mass_ = b.mass;
     r_p_.resize(m_);
   }
 
@@ -63,12 +64,22 @@ class ReducedBoom final : public PlanarBoomBody {
     dT_dtheta_ = Vector2d(-cs_ * w_T_ - sn_ * L_, -sn_ * w_T_ + cs_ * L_);  // R [-w_T, L]
     e_n_ = Vector2d(-sn_, cs_);                                              // R [0, 1]
     tip_velocity_ = theta_dot * dT_dtheta_ + w_T_dot * e_n_;
+    if (moving_base_) {
+      tip_position_ += base_.position;
+      tip_velocity_ += base_.velocity;
+    }
   }
 
   double TipDeflection() const override { return w_T_; }
 
   double Accelerations(const Vector2d& tip_force, double* q_ddot) override {
     const Eigen::Map<const Vec> p(q_, m_);
+    if (moving_base_) {
+      const double r_theta = GeneralisedForces(tip_force);
+      const double theta_ddot = (r_theta - h_.dot(r_p_)) / (J_O_ + p.squaredNorm() - hh_);
+      Eigen::Map<Vec>(q_ddot, m_) = r_p_ - h_ * theta_ddot;
+      return theta_ddot;
+    }
     const Eigen::Map<const Vec> p_dot(q_dot_, m_);
     const double Q_theta = tip_force.dot(dT_dtheta_);
     const double Q_n = tip_force.dot(e_n_);
@@ -81,6 +92,17 @@ class ReducedBoom final : public PlanarBoomBody {
     return theta_ddot;
   }
 
+  // The angle prescribed: p'' = r_p - h theta''; the drive's moment closes the theta equation
+  // (J_O + p.p) theta'' + h.p'' = r_theta + M.
+  double PrescribedAccelerations(double theta_ddot, const Vector2d& tip_force,
+                                 double* q_ddot) override {
+    const Eigen::Map<const Vec> p(q_, m_);
+    const double r_theta = GeneralisedForces(tip_force);
+    Eigen::Map<Vec> p_ddot(q_ddot, m_);
+    p_ddot = r_p_ - h_ * theta_ddot;
+    return (J_O_ + p.squaredNorm()) * theta_ddot + h_.dot(p_ddot) - r_theta;
+  }
+
   BoomEnergies Energies() override {
     const Eigen::Map<const Vec> p(q_, m_);
     const Eigen::Map<const Vec> p_dot(q_dot_, m_);
@@ -90,6 +112,15 @@ class ReducedBoom final : public PlanarBoomBody {
                        p_dot.squaredNorm());
     e.gravity = g_ * (S_1_ * sn_ + cs_ * d_.dot(p));
     e.elastic = 0.5 * omega2_.dot(p.cwiseProduct(p));
+    if (moving_base_) {
+      // In the crane's frame: T = T_rel + v_B . d(first moment)/dt + 1/2 M |v_B|^2, and the
+      // gravity of the mass at the foot's height.
+      const double dp = d_.dot(p);
+      const Vector2d moment_rate = theta_dot_ * Vector2d(-sn_ * S_1_ - cs_ * dp, cs_ * S_1_ - sn_ * dp) +
+                                   d_.dot(p_dot) * e_n_;
+      e.kinetic += base_.velocity.dot(moment_rate) + 0.5 * mass_ * base_.velocity.squaredNorm();
+      e.gravity += g_ * mass_ * base_.position.y();
+    }
     return e;
   }
 
@@ -110,10 +141,26 @@ class ReducedBoom final : public PlanarBoomBody {
   double DeformationScale() const override { return 1.0; }
 
  private:
+  // The floating-frame equations' right-hand sides in the foot's translating frame, where the
+  // field f = g - a_foot acts on every mass: returns r_theta and fills r_p_,
+  //   r_theta = -2 theta' p.p' + f . d(first moment)/dtheta + F . dr_T/dtheta,
+  //   r_p     = theta'^2 p - Omega^2 p - C_p p' + (f . e_n) d + (F . e_n) psi_T.
+  double GeneralisedForces(const Vector2d& tip_force) {
+    const Eigen::Map<const Vec> p(q_, m_);
+    const Eigen::Map<const Vec> p_dot(q_dot_, m_);
+    const Vector2d f = Vector2d(0.0, -g_) - (moving_base_ ? base_.acceleration : Vector2d::Zero());
+    const double dp = d_.dot(p);
+    const double field_theta = f.x() * (-sn_ * S_1_ - cs_ * dp) + f.y() * (cs_ * S_1_ - sn_ * dp);
+    r_p_.noalias() = -(C_ * p_dot);
+    r_p_ += (theta_dot_ * theta_dot_) * p - omega2_.cwiseProduct(p) + f.dot(e_n_) * d_ +
+            tip_force.dot(e_n_) * psi_;
+    return -2.0 * theta_dot_ * p.dot(p_dot) + field_theta + tip_force.dot(dT_dtheta_);
+  }
+
   const modal::ModalBasis* basis_;
   double g_;
   int m_ = 0;
-  double L_ = 0.0, J_O_ = 0.0, S_1_ = 0.0, hh_ = 0.0;
+  double L_ = 0.0, J_O_ = 0.0, S_1_ = 0.0, hh_ = 0.0, mass_ = 0.0;
   Vec h_, d_, psi_, omega2_, r_p_;
   Mat C_;
   // State of the last SetState.
@@ -144,32 +191,55 @@ class FullBoom final : public PlanarBoomBody {
     v_[0] = theta_dot;
     q_.tail(n_) = Eigen::Map<const VectorXd>(q, n_);
     v_.tail(n_) = Eigen::Map<const VectorXd>(q_dot, n_);
-    rfe::ChainKinematics(*model_, Vector2d::Zero(), q_, v_, ws_);
+    rfe::ChainKinematics(*model_, moving_base_ ? base_.position : Vector2d::Zero(), q_, v_, ws_);
     tip_position_ = ws_.joint[n_ + 1];  // = ChainPointPosition(x = L)
     tip_velocity_ = ws_.joint_velocity[n_ + 1];
+    if (moving_base_) tip_velocity_ += base_.velocity;
   }
 
   // Transverse tip displacement in the frame of rfe 0 (rotated by theta).
   double TipDeflection() const override {
-    return -std::sin(q_[0]) * tip_position_.x() + std::cos(q_[0]) * tip_position_.y();
+    const Vector2d r = moving_base_ ? Vector2d(tip_position_ - base_.position) : tip_position_;
+    return -std::sin(q_[0]) * r.x() + std::cos(q_[0]) * r.y();
   }
 
   double Accelerations(const Vector2d& tip_force, double* q_ddot) override {
     tip_[0].force = tip_force;
     // ws_ holds the angles of q_ (from ChainKinematics, or the energy functions on the same q_):
     // the articulated-body pass reuses their cos and sin.
-    rfe::ChainForwardDynamicsAfterKinematics(*model_, ws_, q_, v_, gravity_, tip_, no_torque_,
+    rfe::ChainForwardDynamicsAfterKinematics(*model_, ws_, q_, v_, Field(), tip_, no_torque_,
                                              qdd_);
     Eigen::Map<VectorXd>(q_ddot, n_) = qdd_.tail(n_);
     return qdd_[0];
   }
 
+  double PrescribedAccelerations(double theta_ddot, const Vector2d& tip_force,
+                                 double* q_ddot) override {
+    tip_[0].force = tip_force;
+    const double moment = rfe::ChainForwardDynamicsPrescribedAfterKinematics(
+        *model_, ws_, q_, v_, theta_ddot, Field(), tip_, no_torque_, qdd_);
+    Eigen::Map<VectorXd>(q_ddot, n_) = qdd_.tail(n_);
+    return moment;
+  }
+
   BoomEnergies Energies() override {
     BoomEnergies e;
+    const Vector2d base = moving_base_ ? base_.position : Vector2d::Zero();
     // Elastic part alone: the chain's potential without gravity (1/2 sum c_k phi_k^2).
-    e.elastic = rfe::ChainPotentialEnergy(*model_, ws_, Vector2d::Zero(), q_, Vector2d::Zero());
+    e.elastic = rfe::ChainPotentialEnergy(*model_, ws_, base, q_, Vector2d::Zero());
     e.kinetic = rfe::ChainKineticEnergy(*model_, ws_, q_, v_);
-    e.gravity = rfe::ChainPotentialEnergy(*model_, ws_, Vector2d::Zero(), q_, gravity_) - e.elastic;
+    e.gravity = rfe::ChainPotentialEnergy(*model_, ws_, base, q_, gravity_) - e.elastic;
+    if (moving_base_) {
+      // In the crane's frame: T = T_rel + v_B . sum m_i v_Ci,rel + 1/2 M |v_B|^2.
+      Vector2d momentum = Vector2d::Zero();
+      double mass = 0.0;
+      for (int i = 0; i <= n_; ++i) {
+        const double m = model_->Rfes()[static_cast<size_t>(i)].mass;
+        momentum += m * ws_.centroid_velocity[static_cast<size_t>(i)];
+        mass += m;
+      }
+      e.kinetic += base_.velocity.dot(momentum) + 0.5 * mass * base_.velocity.squaredNorm();
+    }
     return e;
   }
 
@@ -186,6 +256,11 @@ class FullBoom final : public PlanarBoomBody {
   double DeformationScale() const override { return 1e-3; }  // rad, a typical sde rotation
 
  private:
+  // Gravity in the foot's translating frame: g - a_foot.
+  Vector2d Field() const {
+    return moving_base_ ? Vector2d(gravity_ - base_.acceleration) : gravity_;
+  }
+
   const rfe::RfeModel* model_;
   int n_;
   rfe::PlanarChainWorkspace ws_;

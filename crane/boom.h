@@ -1,6 +1,6 @@
 #pragma once
-// The boom as every crane kind sees it, in any of its forms (DESIGN.md 3, 5; the equations in
-// docs/architecture.md and docs/onshore-crane.md):
+// The boom as every crane kind sees it, in any of its forms (docs/architecture.md; the equations in
+// docs/rfe-model.md and docs/onshore-crane.md):
 //
 //   BoomModel       constant: the RFE discretisation of the model file's [boom] and, for the
 //                   modal form, its modal basis (m clamped modes with the floating-frame coupling
@@ -16,8 +16,11 @@
 // assembly (ropes, drum, load) is written once against this interface and works on every form,
 // which is what makes the verification of a reduced optimum on the full model one call.
 //
-// Planar, gravity along -y, foot fixed: what the onshore crane needs. A moving base (A-frame on
-// a vessel) and the spatial boom (telescopic crane) extend it.
+// Planar, gravity along -y. The foot is fixed at the origin (the onshore crane) or moves with a
+// prescribed translation (SetBase: a hinge on a heaving, pitching vessel), and the frame angle is
+// free (the onshore luffing angle, held by its rope: Accelerations) or prescribed (the A-frame,
+// driven by its cylinders: PrescribedAccelerations). A moving foot's inertial force enters as the
+// field g - a_foot in the foot's translating frame. The spatial boom (telescopic crane) extends it.
 
 #include <functional>
 #include <memory>
@@ -51,6 +54,13 @@ struct BoomModel {
   int Modes() const;
 };
 
+// The foot's translation in the crane's frame (m, m/s, m/s^2).
+struct PlanarBase {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector2d acceleration = Eigen::Vector2d::Zero();
+};
+
 // Energies of the boom alone (J).
 struct BoomEnergies {
   double kinetic = 0.0;
@@ -63,6 +73,13 @@ class PlanarBoomBody {
   virtual ~PlanarBoomBody() = default;
 
   int DeformationCount() const { return deformation_count_; }
+
+  // Moves the foot (before SetState); a body whose base was never set has its foot at rest at the
+  // origin. Positions, velocities and energies are then in the crane's (inertial) frame.
+  void SetBase(const PlanarBase& base) {
+    base_ = base;
+    moving_base_ = true;
+  }
 
   // Sets the configuration (theta in rad, theta_dot in rad/s, deformation coordinates and their
   // rates: DeformationCount() values each, unused when 0) and computes the tip kinematics.
@@ -77,6 +94,11 @@ class PlanarBoomBody {
   // `tip_force` (N, crane frame) at the tip, gravity and the boom's own elastic and damping
   // forces. Writes the deformation accelerations to q_ddot and returns theta_ddot (rad/s^2).
   virtual double Accelerations(const Eigen::Vector2d& tip_force, double* q_ddot) = 0;
+  // After SetState: the accelerations of a boom whose angle is prescribed (theta'' = theta_ddot,
+  // rad/s^2): writes the deformation accelerations to q_ddot and returns the moment about the
+  // foot (N m) that the drive of the angle exerts on the boom.
+  virtual double PrescribedAccelerations(double theta_ddot, const Eigen::Vector2d& tip_force,
+                                         double* q_ddot) = 0;
   // After SetState: the boom's energies.
   virtual BoomEnergies Energies() = 0;
   // After SetState (rates ignored): the generalised forces at rest [Q_theta, Q_q]
@@ -94,6 +116,8 @@ class PlanarBoomBody {
   explicit PlanarBoomBody(int deformation_count) : deformation_count_(deformation_count) {}
   Eigen::Vector2d tip_position_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d tip_velocity_ = Eigen::Vector2d::Zero();
+  PlanarBase base_;
+  bool moving_base_ = false;
 
  private:
   int deformation_count_ = 0;

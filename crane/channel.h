@@ -1,9 +1,9 @@
 #pragma once
 // Named channels: the drives a crane kind takes, the outputs it computes at every state, and the
-// parts of its energy (DESIGN.md 3: "drives, outputs and state slots are named channels, never
-// bare indices across module boundaries"). A kind declares its tables once; trajectories,
-// functionals, constraints, CSV columns and plots are built from them, and code outside the kind
-// looks a channel up by name (`table.Index("rope_force")`) instead of using a fixed struct field.
+// parts of its energy (docs/architecture.md: between modules they are addressed by name, never by
+// position). A kind declares its tables once; trajectories, functionals, constraints, CSV columns
+// and plots are built from them, and code outside the kind looks a channel up by name
+// (`table.Index("rope_force")`) instead of using a fixed struct field.
 
 #include <initializer_list>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// A crane of one kind with its parameters, as a model file describes it (DESIGN.md 3, 4): the
+// A crane of one kind with its parameters, as a model file describes it (docs/architecture.md): the
 // factory of its CraneModels (any boom form, any drive variant) and of the drive problem the kind
 // proposes (the paper's functional and constraints, the drive parameterisation and the initial
 // drive). Constant once loaded. A new crane kind implements this interface in its own folder

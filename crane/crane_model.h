@@ -1,5 +1,5 @@
 #pragma once
-// The two central interfaces every crane kind implements (DESIGN.md 3; docs/architecture.md):
+// The two central interfaces every crane kind implements (docs/architecture.md):
 //
 //   CraneModel  constant: a crane of one kind built in one boom form (rigid, modal m, full RFE)
 //               and one drive variant, with its channel tables and its initial state. Built once,

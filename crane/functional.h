@@ -1,6 +1,6 @@
 #pragma once
-// The functional and constraint library (DESIGN.md 1, 3; the paper's eqs. 5-6): quantities of a
-// motion evaluated WHILE integrating, from the output channels at every accepted step, so that no
+// The functional and constraint library (docs/architecture.md; the paper's eqs. 5-6): quantities of
+// a motion evaluated WHILE integrating, from the output channels at every accepted step, so that no
 // candidate of an optimisation stores its trajectory.
 //
 //   FunctionalSpec   what to compute: a statistic of one output channel over a time window —

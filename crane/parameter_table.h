@@ -1,7 +1,7 @@
 #pragma once
 // How a crane kind reads its parameters from a model file without knowing the file format
-// (DESIGN.md 4): the kind's loader, in its own folder under crane/, reads typed values through
-// this interface; the model-file layer (tools/io) implements it over TOML and turns every
+// (docs/model-files.md): the kind's loader, in its own folder under crane/, reads typed values
+// through this interface; the model-file layer (tools/io) implements it over TOML and turns every
 // problem into an error that names the file, line, column and key, what was expected (with its
 // unit) and what was found. Unknown keys are rejected by the implementation when a table is
 // opened with its list of known keys.

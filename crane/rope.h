@@ -1,5 +1,5 @@
 #pragma once
-// Ropes every crane shares (DESIGN.md 5; equations in docs/onshore-crane.md): tension-only
+// Ropes every crane shares (equations in docs/onshore-crane.md): tension-only
 // spring-dampers that never push. Header-only so that they inline into the right-hand sides.
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 #pragma once
 // One simulation of any crane model with given drive functions, evaluating its Criteria (the
 // objective, constraints, metrics and plausibility checks of crane/functional.h) WHILE
-// integrating: DESIGN.md 3, 6, 7.
+// integrating (docs/architecture.md).
 //
 // Usage (one simulator per thread; the model is shared, read-only):
 //   crane::Simulator sim(model, problem.criteria);

@@ -1,6 +1,6 @@
 #pragma once
-// Trajectories of simulations that are written out (DESIGN.md 3: only those are recorded): one
-// row of output channels per output step, with the channel table that names the columns.
+// Trajectories of simulations that are written out (docs/architecture.md: only those are recorded):
+// one row of output channels per output step, with the channel table that names the columns.
 
 #include <span>
 #include <string_view>

@@ -1,4 +1,5 @@
-// Modal analysis of the clamped RFE boom and the floating-frame modal basis (MODELS.md 3.1-3.2).
+// Modal analysis of the clamped RFE boom and the floating-frame modal basis
+// (docs/rfe-model.md sec. 6).
 #include "modal/modal_analysis.h"
 
 #include <algorithm>

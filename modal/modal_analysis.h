@@ -1,6 +1,6 @@
 #pragma once
-// Modal analysis of the clamped RFE boom (MODELS.md 3.1) and the modal basis of the floating-
-// frame boom (MODELS.md 3.2).
+// Modal analysis of the clamped RFE boom and the modal basis of the floating-frame boom
+// (docs/rfe-model.md sec. 6).
 //
 // The eigenproblem K v = omega^2 M v (K = diag(c_k) > 0, M dense SPD in joint coordinates) is
 // solved in its inverse, symmetric form
@@ -65,7 +65,7 @@ ModalBasis ComputeModalBasis(const rfe::RfeModel& model, int m, const ModalOptio
 // Expansion of modal coordinates p (m) back to the RFE boom.
 Eigen::VectorXd SdeAngles(const ModalBasis& basis, const Eigen::Ref<const Eigen::VectorXd>& p);
 // Transverse deflection w(x) (m) of the boom axis at x in [0, L] in the floating frame,
-// w = t(x)^T V p with t_j(x) = max(0, x - x_j) (MODELS.md 3.1, small deformation).
+// w = t(x)^T V p with t_j(x) = max(0, x - x_j) (docs/rfe-model.md sec. 5, small deformation).
 double TransverseDeflection(const rfe::RfeModel& model, const ModalBasis& basis,
                             const Eigen::Ref<const Eigen::VectorXd>& p, double x);
 // Tip deflection w_T = psi_tip . p (m).

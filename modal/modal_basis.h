@@ -1,8 +1,8 @@
 #pragma once
 // The modal basis of a clamped RFE boom and the constants of the floating-frame equations
-// (MODELS.md 3.1-3.2). Produced by modal::ComputeModalBasis (modal/modal_analysis.h); consumed by
-// the reduced crane models. All quantities are computed from the discrete rfe masses, so that with
-// all modes kept the reduced linear model equals the full linear RFE model.
+// (docs/rfe-model.md sec. 6). Produced by modal::ComputeModalBasis (modal/modal_analysis.h);
+// consumed by the reduced crane models. All quantities are computed from the discrete rfe masses,
+// so that with all modes kept the reduced linear model equals the full linear RFE model.
 
 #include <Eigen/Core>
 

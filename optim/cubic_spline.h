@@ -1,11 +1,12 @@
 #pragma once
-// Cubic-spline knot second derivatives by the Thomas algorithm (paper eqs. 8-10; MODELS.md 1.2).
+// Cubic-spline knot second derivatives by the Thomas algorithm (paper eqs. 8-10;
+// docs/rfe-model.md sec. 8).
 
 #include <Eigen/Dense>
 
 namespace rfekit::optim {
 
-// End condition of a cubic spline at one end (paper eq. 10, primes restored; MODELS.md 1.2).
+// End condition of a cubic spline at one end (paper eq. 10, primes restored: docs/rfe-model.md).
 enum class EndCondition {
   kClamped,  // zero slope: M'(t_end) = 0
   kNatural,  // zero curvature: M''(t_end) = 0
@@ -13,7 +14,7 @@ enum class EndCondition {
 
 // Knot second derivatives s_i = M''(t_i), i = 0..p, of the cubic spline through (t_i, M_i).
 //
-// Equations (MODELS.md 1.2, checked against the C2 conditions of eq. 9):
+// Equations (docs/rfe-model.md sec. 8, checked against the C2 conditions of eq. 9):
 //   interior i = 1..p-1: h_i s_{i-1} + 2(h_i + h_{i+1}) s_i + h_{i+1} s_{i+1}
 //                        = 6 [(M_{i+1} - M_i)/h_{i+1} - (M_i - M_{i-1})/h_i]
 //   natural start: s_0 = 0;       clamped start (M'(t_0) = 0): 2 h_1 s_0 + h_1 s_1 = 6 (M_1 - M_0)/h_1

@@ -54,7 +54,7 @@ void DriveFunction::SetCubicSpline(const Eigen::Ref<const Eigen::VectorXd>& time
   pieces_.resize(p);
   for (Eigen::Index i = 0; i <= p; ++i) times_[i] = times[i];
   for (Eigen::Index i = 0; i < p; ++i) {
-    // MODELS.md 1.2 coefficients on [t_{i-1}, t_i] (here piece i spans [t_i, t_{i+1}]).
+    // The coefficients of docs/rfe-model.md sec. 8 (piece i spans [t_i, t_{i+1}]).
     const double h = times[i + 1] - times[i];
     const double s0 = spline_s_[i];
     const double s1 = spline_s_[i + 1];

@@ -4,9 +4,10 @@
 // in the order added into the full decision. Linear equalities on the full decision (e.g. "drum at
 // rest at t_B": alpha'(t_A) + integral alpha'' dt = 0, eq. 19; "end at a target angle": the double
 // integral) are imposed exactly by solving each for one entry, so the optimiser works on the free
-// entries only (FreeSize = FullSize - conditions) [MODELS.md 1.3 PROPOSAL]. The solved entries are
-// not bounded by the optimiser: EliminatedBoundConstraints / EliminatedBoundValues give the state
-// constraints that keep them within their channel's bounds.
+// entries only (FreeSize = FullSize - conditions; an addition of this project to the paper's
+// method, docs/rfe-model.md sec. 8). The solved entries are not bounded by the optimiser:
+// EliminatedBoundConstraints / EliminatedBoundValues give the state constraints that keep them
+// within their channel's bounds.
 //
 // A constant model once set up: Expand, Reduce, Build and the bound values are const and allocate
 // nothing once sized, so one parameterisation serves all threads (each with its own Workspace).

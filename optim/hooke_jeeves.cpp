@@ -91,7 +91,7 @@ class Search {
         message << "max step / initial step = " << ratio << " < step_tolerance = " << options_.step_tolerance;
         break;
       }
-      // Exploratory move around the base (MODELS.md 7.1 step 2).
+      // Exploratory move around the base (docs/optimisation.md, step 2).
       trial = base;
       bool budget_left = Explore(&trial, /*value_known=*/true);
       Record(++iteration, base.merit < trial.merit ? base : trial);

@@ -1,9 +1,9 @@
 #pragma once
-// Hooke-Jeeves pattern search exactly as MODELS.md 7.1 (Hooke & Jeeves 1961, JACM 8(2):212-229):
+// Hooke-Jeeves pattern search (Hooke & Jeeves 1961, JACM 8(2):212-229; docs/optimisation.md):
 // exploratory moves i = 1..n, +step before -step, first improvement accepted; pattern move with
 // acceleration 1; all steps shrink by rho when the exploration around the base fails; stop when
 // max_i step_i / step_i0 < step_tolerance or the budget is used up. Bounds by projection, state
-// constraints by the exterior quadratic penalty of MODELS.md 7.2 (PenalisedValue). Deterministic.
+// constraints by the exterior quadratic penalty of docs/rfe-model.md sec. 9. Deterministic.
 //
 // Parallel poll (threads > 1): speculative evaluation. The poll points of a window of `threads`
 // consecutive coordinates (both signs, plus the pattern point when its value is still unknown) are
@@ -22,11 +22,11 @@ namespace rfekit::optim {
 
 struct HookeJeevesOptions {
   // Initial step of variable i = initial_step_fraction * Variable::StepRange(); in (0, 1].
-  // MODELS.md 7.1 proposes 0.1 of the admissible range.
+  // Default 0.1 of the admissible range (the paper gives no value).
   double initial_step_fraction = 0.1;
-  // Step shrink factor rho in (0, 1); 0.5 is the standard value (MODELS.md 7.1).
+  // Step shrink factor rho in (0, 1); 0.5 (halving) is the standard value.
   double step_reduction = 0.5;
-  // Stop when max_i step_i / step_i0 < step_tolerance; in (0, 1). MODELS.md 7.1: 1e-2..1e-3.
+  // Stop when max_i step_i / step_i0 < step_tolerance; in (0, 1); 1e-2..1e-3 are usual.
   double step_tolerance = 1e-3;
   // Evaluation budget (each is one simulation in the crane study); >= 1.
   int max_evaluations = 1000;

@@ -2,7 +2,8 @@
 // Exact elimination of one decision entry through a linear equality c . x = rhs.
 // Use: the drum stop alpha'(t_B) = alpha'(t_A) + integral alpha'' dt = 0 (eq. 19) with alpha''
 // piecewise linear is c . x = -alpha'(t_A) (c from ThreePhaseLayout::IntegralCoefficients); the
-// optimiser then works on the reduced vector (all entries but `index`) [MODELS.md 1.3 PROPOSAL].
+// optimiser then works on the reduced vector (all entries but `index`); an addition of this
+// project to the paper's method (docs/rfe-model.md sec. 8).
 // The solved entry is not bounded by the optimiser: check its bounds in the objective.
 // Several conditions on stacked drive channels: DriveParameterisation (same arithmetic for one).
 

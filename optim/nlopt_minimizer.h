@@ -4,7 +4,7 @@
 //   "cobyla"        LN_COBYLA with the real inequality and equality constraints (scaled g/s, h/s)
 //   "auglag-bobyqa" AUGLAG (augmented Lagrangian) with LN_BOBYQA as the local optimiser
 //   "auglag-sbplx"  AUGLAG with LN_SBPLX as the local optimiser
-//   "sbplx"         LN_SBPLX on the penalised merit of MODELS.md 7.2 (same penalty as Hooke-Jeeves)
+//   "sbplx"         LN_SBPLX on the penalised merit (docs/rfe-model.md sec. 9, as Hooke-Jeeves)
 //   "nelder-mead"   LN_NELDERMEAD on the penalised merit
 //   "bobyqa"        LN_BOBYQA on the penalised merit
 // Failed evaluations are passed to NLopt as +HUGE_VAL (and constraints +HUGE_VAL). The best point

@@ -22,13 +22,13 @@ struct Variable {
   double StepRange() const { return scale > 0.0 ? scale : upper - lower; }
 };
 
-// One inequality g(x) <= 0 or equality h(x) = 0 (MODELS.md 7.2).
+// One inequality g(x) <= 0 or equality h(x) = 0 (docs/rfe-model.md sec. 9).
 struct Constraint {
   std::string name;        // used in messages and reports
   double scale = 1.0;      // s [unit of g or h], > 0: violations are measured in units of s
   double tolerance = 0.0;  // [unit of g or h], >= 0: feasible if g <= tolerance, resp. |h| <= tolerance;
                            // the equality penalty uses max(0, |h| - tolerance)
-  double weight = 100.0;   // w >= 0: exterior-penalty weight (MODELS.md 7.2 proposes 100)
+  double weight = 100.0;   // w >= 0: exterior-penalty weight (docs/optimisation.md)
 };
 
 // What an objective evaluation reports.
@@ -93,11 +93,11 @@ struct Problem {
   Eigen::VectorXd Upper() const;
   Eigen::VectorXd StepRanges() const;  // Variable::StepRange() of every variable
   Evaluation MakeEvaluation() const;   // vectors sized for this problem
-  // x clipped into the bounds (projection, MODELS.md 7.2).
+  // x clipped into the bounds (projection, docs/rfe-model.md sec. 9).
   Eigen::VectorXd Project(const Eigen::VectorXd& x) const;
 };
 
-// Exterior quadratic penalty merit of MODELS.md 7.2:
+// Exterior quadratic penalty merit (docs/rfe-model.md sec. 9):
 //   Omega + sum_i w_i (max(0, g_i)/s_i)^2 + sum_j w_j (max(0, |h_j| - tol_j)/s_j)^2.
 double PenalisedValue(const Problem& problem, const Evaluation& evaluation);
 // Largest violation in units of the constraint scales: max over max(0, g_i - tol_i)/s_i and

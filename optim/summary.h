@@ -40,7 +40,7 @@ struct Summary {
   int speculative_evaluations = 0;  // HJ parallel poll: extra evaluations whose result was discarded
                                     // (depends on the thread count; does not change the result)
   bool has_solution = false;   // at least one successful evaluation; best_* are meaningful only then
-  double best_merit = std::numeric_limits<double>::infinity();  // penalised value (MODELS.md 7.2)
+  double best_merit = std::numeric_limits<double>::infinity();  // penalised value (PenalisedValue)
   double best_value = std::numeric_limits<double>::infinity();  // Omega at best_x
   Eigen::VectorXd best_x;                                       // best decision vector (original units)
   Eigen::VectorXd best_inequality;                              // g_i(best_x)

@@ -1,7 +1,7 @@
 #pragma once
-// The three-phase drive structure of the paper's lift (section 4, Fig. 3; MODELS.md 1.3):
-// start-up [t_A, t_R] in n1 sub-intervals, a constant steady phase [t_R, t_H], braking [t_H, t_B]
-// in n2 sub-intervals. Decision vector (n1 + n2 + 1 entries): the nodal values
+// The three-phase drive structure of the paper's lift (section 4, Fig. 3; docs/rfe-model.md
+// sec. 8): start-up [t_A, t_R] in n1 sub-intervals, a constant steady phase [t_R, t_H], braking
+// [t_H, t_B] in n2 sub-intervals. Decision vector (n1 + n2 + 1 entries): the nodal values
 // M_0..M_{n1}, M_{n1+2}..M_{n1+n2+1}; node n1+1 (at t_H) is not a decision: it equals M_{n1}.
 //
 // Interpolation (DriveInterpolation):
@@ -10,8 +10,8 @@
 //   kCubicSpline: a cubic spline (eqs. 8-10) on the start-up nodes and, separately, on the braking
 //     nodes, with the steady phase constant in between. The inner ends (t_R of start-up, t_H of
 //     braking) are clamped (M' = 0) so that M is C1 across the constant phase; the outer ends t_A
-//     and t_B use start_condition and end_condition. [DESIGN: one spline through all nodes would
-//     not keep the steady phase constant, which the paper requires.]
+//     and t_B use start_condition and end_condition. [A design choice: one spline through all
+//     nodes would not keep the steady phase constant, which the paper requires.]
 
 #include <memory>
 #include <string>
@@ -51,8 +51,9 @@ struct ThreePhaseLayout : public NodalLayout {
   double StartTime() const override { return t_a; }
   double EndTime() const override { return t_b; }
 
-  // Node times (MODELS.md 1.3): t_i = t_A + i (t_R - t_A)/n1 (i = 0..n1), t_{n1+1} = t_H,
-  // t_{n1+1+j} = t_H + j (t_B - t_H)/n2 (j = 1..n2). Output of NodeCount() entries [s].
+  // Node times (docs/rfe-model.md sec. 8): t_i = t_A + i (t_R - t_A)/n1 (i = 0..n1),
+  // t_{n1+1} = t_H, t_{n1+1+j} = t_H + j (t_B - t_H)/n2 (j = 1..n2). Output of NodeCount()
+  // entries [s].
   void NodeTimes(Eigen::Ref<Eigen::VectorXd> times) const;
   Eigen::VectorXd NodeTimes() const override;
   // Decision (DecisionSize()) -> nodal values (NodeCount()), node n1+1 copied from node n1.

@@ -1,6 +1,6 @@
 #pragma once
 // Beam description: the data of a boom as read from the `[boom]` table of a model file
-// (DESIGN.md section 4). Plain data; the RFE discretisation lives in rfe/rfe_model.h.
+// (docs/model-files.md). Plain data; the RFE discretisation lives in rfe/rfe_model.h.
 
 #include <optional>
 #include <string>
@@ -31,9 +31,9 @@ struct BeamSpec {
   int elements = 20;                    // primary division: segments over the whole beam, >= 1
   std::vector<BeamSection> sections;    // one or more, foot outwards
   std::vector<PointMass> point_masses;  // optional
-  // Damping of the sdes, proportional to stiffness: d_k = beta c_k (Kelvin-Voigt, MODELS.md 2.2).
-  // Given either as the damping ratio of the first clamped bending mode (beta = 2 zeta / omega_1)
-  // or directly as beta. When neither is set the beam is undamped.
+  // Damping of the sdes, proportional to stiffness: d_k = beta c_k (Kelvin-Voigt,
+  // docs/rfe-model.md sec. 2). Given either as the damping ratio of the first clamped bending mode
+  // (beta = 2 zeta / omega_1) or directly as beta. When neither is set the beam is undamped.
   std::optional<double> damping_ratio;  // -, zeta_1 in [0, 1)
   std::optional<double> sde_damping_time;  // s, beta >= 0
 

@@ -1,5 +1,5 @@
 #pragma once
-// Constrained mechanical systems in the paper's form (4) (DESIGN.md section 1):
+// Constrained mechanical systems in the paper's form (4):
 //
 //   [ A(q)  D(q) ] [ q'' ]   [ F(t, q, q', u) ]
 //   [ D^T    0   ] [ -R  ] = [ Q~(t, q, q')   ]                               (4)

@@ -1,6 +1,6 @@
 #pragma once
-// The dynamic-system interfaces that every integrator of rfekit drives (DESIGN.md sections 1, 3,
-// 6).
+// The dynamic-system interfaces that every integrator of rfekit drives (the paper's
+// form (1); docs/architecture.md).
 //
 //   OdeSystem         first-order  x' = f(t, x)                        (what integrators see)
 //   MechanicalSystem  second-order q'' = a(t, q, q')                   (the paper's form (1)

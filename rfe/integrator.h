@@ -1,5 +1,5 @@
 #pragma once
-// Types shared by every integrator of rfekit (DESIGN.md section 6): the termination status and
+// Types shared by every integrator of rfekit: the termination status and
 // IntegrationSummary (Ceres' Summary pattern), the observer called after each accepted step, the
 // dense output an observer may query inside the last step, and the abstract Integrator.
 //

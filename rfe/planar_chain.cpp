@@ -1,5 +1,5 @@
 // Planar RFE chain: kinematics, articulated-body forward dynamics, composite-rigid-body mass
-// matrix, Newton-Euler inverse dynamics and energies (see planar_chain.h, MODELS.md 2.4).
+// matrix, Newton-Euler inverse dynamics and energies (planar_chain.h; docs/rfe-model.md sec. 4).
 #include "rfe/planar_chain.h"
 
 #include <cmath>
@@ -149,12 +149,15 @@ namespace {
 // The articulated-body passes of ChainForwardDynamics; kAfterKinematics: the cos and sin of the
 // absolute angles come from a preceding ChainKinematics of the same q (ws.cos_theta, sin_theta).
 // A template parameter, so that neither variant pays for the other's branch in its loops.
+// prescribed_qdd0 (may be null): joint 0's acceleration is given, not solved; *joint0_torque then
+// receives the extra torque at joint 0 that makes it so.
 template <bool kAfterKinematics>
 void ForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
                      const Eigen::Ref<const Eigen::VectorXd>& q,
                      const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Vector2d& gravity,
                      std::span<const PointForce> forces,
-                     const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd) {
+                     const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd,
+                     const double* prescribed_qdd0 = nullptr, double* joint0_torque = nullptr) {
   const int nb = ws.bodies;
   CheckSize("q", q.size(), nb);
   CheckSize("v", v.size(), nb);
@@ -275,7 +278,14 @@ void ForwardDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
     const double py = ap[2] + ap[0] * lp;
     Eigen::Vector3d ai(ap[0], c * px + s * py, -s * px + c * py);
     ai += ws.bias_acc[i];
-    const double qddi = (ws.u_scalar[i] - ws.u_vec[i].dot(ai)) * ws.d_inv[i];
+    double qddi;
+    if (i == 0 && prescribed_qdd0 != nullptr) {
+      // The torque that gives joint 0 its acceleration: D qdd = u + tau_extra - U . a.
+      qddi = *prescribed_qdd0;
+      *joint0_torque = qddi / ws.d_inv[0] - ws.u_scalar[0] + ws.u_vec[0].dot(ai);
+    } else {
+      qddi = (ws.u_scalar[i] - ws.u_vec[i].dot(ai)) * ws.d_inv[i];
+    }
     qdd[i] = qddi;
     ai[0] += qddi;
     ws.acc[i] = ai;
@@ -302,6 +312,16 @@ void ChainForwardDynamicsAfterKinematics(const RfeModel& model, PlanarChainWorks
                                          const Eigen::Ref<const Eigen::VectorXd>& tau,
                                          Eigen::Ref<Eigen::VectorXd> qdd) {
   ForwardDynamics<true>(model, ws, q, v, gravity, forces, tau, qdd);
+}
+
+double ChainForwardDynamicsPrescribedAfterKinematics(
+    const RfeModel& model, PlanarChainWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& v, double qdd0, const Eigen::Vector2d& gravity,
+    std::span<const PointForce> forces, const Eigen::Ref<const Eigen::VectorXd>& tau,
+    Eigen::Ref<Eigen::VectorXd> qdd) {
+  double torque = 0.0;
+  ForwardDynamics<true>(model, ws, q, v, gravity, forces, tau, qdd, &qdd0, &torque);
+  return torque;
 }
 
 void ChainMassMatrix(const RfeModel& model, PlanarChainWorkspace& ws,
@@ -347,7 +367,7 @@ void ChainInverseDynamics(const RfeModel& model, PlanarChainWorkspace& ws,
   Kinematics(model, Eigen::Vector2d::Zero(), q, &v, ws);
   GatherForces(model, forces, ws);
   const std::vector<RigidElement>& rfes = model.Rfes();
-  // Forward: absolute angular accelerations and joint accelerations (MODELS.md 2.4:
+  // Forward: absolute angular accelerations and joint accelerations (docs/rfe-model.md sec. 4:
   // r'' = ... + lambda (alpha e_perp - omega^2 e)).
   double alpha = 0.0;
   ws.joint_acc[0].setZero();

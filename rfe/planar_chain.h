@@ -1,6 +1,6 @@
 #pragma once
 // Nonlinear planar dynamics of the RFE chain in joint coordinates, exact in large rotations
-// (MODELS.md 2.4, "planar form"). Free functions on a constant rfe::RfeModel and a caller-owned
+// (docs/rfe-model.md sec. 4). Free functions on a constant rfe::RfeModel and a caller-owned
 // PlanarChainWorkspace (Pinocchio's model/data split): nothing allocates after the workspace is
 // built, so the functions can sit in a right-hand side.
 //
@@ -107,6 +107,18 @@ void ChainForwardDynamicsAfterKinematics(const RfeModel& model, PlanarChainWorks
                                          std::span<const PointForce> forces,
                                          const Eigen::Ref<const Eigen::VectorXd>& tau,
                                          Eigen::Ref<Eigen::VectorXd> qdd);
+
+// The same with joint 0 prescribed (a boom luffed kinematically, e.g. by its cylinders): qdd[0] =
+// qdd0 (rad/s^2) is given and qdd[1..n] solved by the same O(n) recursion, after a
+// ChainKinematics of the same q. Returns the extra torque at joint 0 (N m) that the prescription
+// needs beyond tau[0] (the moment the drive exerts on rfe 0). A base that translates with
+// acceleration a_B (a hinge on a moving vessel) enters as gravity - a_B: the chain is written in
+// the base's translating frame.
+double ChainForwardDynamicsPrescribedAfterKinematics(
+    const RfeModel& model, PlanarChainWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& v, double qdd0, const Eigen::Vector2d& gravity,
+    std::span<const PointForce> forces, const Eigen::Ref<const Eigen::VectorXd>& tau,
+    Eigen::Ref<Eigen::VectorXd> qdd);
 
 // Joint-space mass matrix H(q) ((n+1) x (n+1), kg m^2) by composite rigid bodies, O(n^2):
 // H_jk = J_k + (r_k - r_j) . S_k (k = max(j, k)), J_k, S_k the inertia and first moment of the

@@ -1,5 +1,5 @@
-// RFE discretisation of a planar beam (MODELS.md 2.1-2.3) and its linear clamped matrices
-// (MODELS.md 3.1). The formulas are sums over the rigid rfes; see rfe_model.h for the notation.
+// RFE discretisation of a planar beam (docs/rfe-model.md sec. 1-3) and its linear clamped
+// matrices (sec. 5). The formulas are sums over the rigid rfes; see rfe_model.h for the notation.
 #include "rfe/rfe_model.h"
 
 #include <algorithm>
@@ -149,7 +149,8 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
   model.length_ = spec.Length();
   model.section_elements_ = DistributeElements(spec);
 
-  // Primary division: one sde at each segment middle, c = EI / Delta etc. (MODELS.md 2.2).
+  // Primary division: one sde at each segment middle, c = EI / Delta etc.
+  // (docs/rfe-model.md sec. 2).
   double x0 = 0.0;
   for (size_t s = 0; s < spec.sections.size(); ++s) {
     const BeamSection& sec = spec.sections[s];
@@ -170,8 +171,9 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
   }
   const int n = model.ElementCount();
 
-  // Secondary division: rfe 0 = [0, x_1], rfe i = [x_i, x_{i+1}], rfe n = [x_n, L] (MODELS.md
-  // 2.1); mass, centroid and centroidal inertia integrate every section piece on the rfe.
+  // Secondary division: rfe 0 = [0, x_1], rfe i = [x_i, x_{i+1}], rfe n = [x_n, L]
+  // (docs/rfe-model.md sec. 1); mass, centroid and centroidal inertia integrate every section
+  // piece on the rfe (sec. 3).
   model.rfes_.resize(n + 1);
   for (int i = 0; i <= n; ++i) {
     const double a = i == 0 ? 0.0 : model.sdes_[i - 1].x;
@@ -203,7 +205,7 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
         "] m has no mass (mass_per_length of the last section and point masses are all 0)");
   }
 
-  // Damping d_k = beta c_k (MODELS.md 2.2): beta given, or beta = 2 zeta_1 / omega_1.
+  // Damping d_k = beta c_k (docs/rfe-model.md sec. 2): beta given, or beta = 2 zeta_1 / omega_1.
   if (spec.sde_damping_time) {
     model.beta_ = *spec.sde_damping_time;
   } else if (spec.damping_ratio) {

@@ -1,5 +1,5 @@
 #pragma once
-// The rigid finite element (RFE) model of a planar beam (MODELS.md 2.1-2.5): primary division
+// The rigid finite element (RFE) model of a planar beam (docs/rfe-model.md): primary division
 // into segments with one spring-damping element (sde) at the middle of each, secondary division
 // into rigid finite elements (rfe) between the sdes (half-length at the ends). Built once from a
 // BeamSpec and never mutated (Pinocchio's Model/Data split: scratch lives in workspaces).
@@ -34,7 +34,7 @@ struct SpringDampingElement {
   double damping = 0.0;           // N m s/rad, d_k = beta c_k
   double axial_stiffness = 0.0;   // N/m, EA / Delta (0 when the section has no EA)
   double axial_damping = 0.0;     // N s/m, beta EA / Delta
-  // Spatial models (MODELS.md 2.4, ZYX angles per sde): stored now, unused by the planar model.
+  // Spatial models (ZYX angles per sde; docs/rfe-model.md): stored, unused by the planar model.
   double lateral_stiffness = 0.0;    // N m/rad, EI_lateral / Delta (0 when the section has none)
   double lateral_damping = 0.0;      // N m s/rad, beta EI_lateral / Delta
   double torsional_stiffness = 0.0;  // N m/rad, GJ / Delta (0 when the section has no GJ)
@@ -44,8 +44,9 @@ struct SpringDampingElement {
 
 class RfeModel {
  public:
-  // Discretises `spec` (MODELS.md 2.1-2.3). Throws std::invalid_argument naming the field when
-  // the spec is not physical (no section, non-positive length or EI, negative mass, ...).
+  // Discretises `spec` (docs/rfe-model.md sec. 1-3). Throws std::invalid_argument naming the
+  // field when the spec is not physical (no section, non-positive length or EI, negative
+  // mass, ...).
   static RfeModel Build(const BeamSpec& spec);
 
   int ElementCount() const { return static_cast<int>(sdes_.size()); }  // n sdes; n + 1 rfes
@@ -70,12 +71,12 @@ class RfeModel {
   Eigen::SparseMatrix<double> SparseStiffnessMatrix() const;
   Eigen::SparseMatrix<double> SparseDampingMatrix() const;
 
-  // y = M x in O(n) without forming M (MODELS.md 3.1: M_jk = sum_{i >= max(j,k)} [...]), by a
-  // forward pass for the rfe displacements and a backward pass for the moments about the sdes.
-  // x and y (both n) must not alias. Allocates nothing.
+  // y = M x in O(n) without forming M (M_jk = sum_{i >= max(j,k)} [...], docs/rfe-model.md
+  // sec. 5), by a forward pass for the rfe displacements and a backward pass for the moments
+  // about the sdes. x and y (both n) must not alias. Allocates nothing.
   void ApplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
 
-  // Floating-frame coupling vectors over the sdes (n each, MODELS.md 3.1, sums over the rfes):
+  // Floating-frame coupling vectors (docs/rfe-model.md sec. 6), n each, sums over the rfes:
   // M0_j = sum_{i>=j} [m_i x_Ci (x_Ci - x_j) + I_Ci] (frame rotation - deformation, kg m^2),
   // D1_j = sum_{i>=j} m_i (x_Ci - x_j) (gravity, kg m), and the transverse displacement of the
   // axis point at x per unit sde rotation, t_j(x) = max(0, x - x_j) (m/rad; the tip: x = L).
@@ -96,7 +97,7 @@ class RfeModel {
   Eigen::MatrixXd AxialMassMatrix() const;
   Eigen::MatrixXd AxialStiffnessMatrix() const;
 
-  // Segments per section after the primary division (MODELS.md 2.1).
+  // Segments per section after the primary division (docs/rfe-model.md sec. 1).
   const std::vector<int>& SectionElements() const { return section_elements_; }
 
  private:

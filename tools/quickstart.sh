@@ -15,8 +15,8 @@ case "$mode" in
   *) echo "usage: bash tools/quickstart.sh [run|test|deps]" >&2; exit 2 ;;
 esac
 
-# Build tools, the libraries rfekit links (DESIGN.md section 9), the test and benchmark frameworks,
-# and gnuplot for the figures of the study.
+# Build tools, the libraries rfekit links (as listed in the README), the test and benchmark
+# frameworks, and gnuplot for the figures of the study.
 packages=(
   g++ cmake ninja-build
   libeigen3-dev libsuitesparse-dev libspectra-dev libboost-program-options-dev

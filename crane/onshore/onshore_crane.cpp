@@ -122,11 +122,7 @@ const ChannelTable& EnergyChannels() {
 }
 
 ChannelTable OnshoreCrane::Drives(std::string_view variant) const {
-  const ModelOptions options{.variant = ResolveVariant(variant)};
-  return options.variant == kTorqueVariant
-             ? ChannelTable{{"torque", "m_N g r_b",
-                             "drum torque M in units of the static holding torque m_N g r_b"}}
-             : ChannelTable{{"acceleration", "rad/s^2", "drum angular acceleration alpha''"}};
+  return DriveChannels(ResolveVariant(variant) == kTorqueVariant);
 }
 
 std::vector<NamedTime> OnshoreCrane::Times() const {

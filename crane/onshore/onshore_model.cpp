@@ -77,9 +77,7 @@ OnshoreModel::OnshoreModel(const OnshoreCraneParams& params, const ModelOptions&
   boom_ = BoomModel::Build(params.boom, options.form, options.modes, options.elements);
   const int n_def = boom_.DeformationCount();
   n_q_ = 4 + n_def;
-  drives_ = torque ? ChannelTable{{"torque", "m_N g r_b",
-                                   "drum torque M in units of the static holding torque m_N g r_b"}}
-                   : ChannelTable{{"acceleration", "rad/s^2", "drum angular acceleration alpha''"}};
+  drives_ = DriveChannels(torque);
 
   Parts& c = parts_;
   c.g = params.gravity;
@@ -175,6 +173,16 @@ OnshoreModel::OnshoreModel(const OnshoreCraneParams& params, const ModelOptions&
   x0_[3] = r_N.y();
   x0_.segment(4, n_def) = q_boom;
   x0_[nq + 3] = y_d_dot;
+}
+
+ChannelTable DriveChannels(bool torque_variant) {
+  ChannelTable t;
+  if (torque_variant) {
+    t.Add({"torque", "m_N g r_b", "drum torque M in units of the static holding torque m_N g r_b"});
+  } else {
+    t.Add({"acceleration", "rad/s^2", "drum angular acceleration alpha''"});
+  }
+  return t;
 }
 
 int OnshoreModel::Dof() const { return n_q_ - (parts_.winch.torque_driven ? 0 : 1); }

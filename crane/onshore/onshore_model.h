@@ -44,6 +44,8 @@ enum Energy : int { kKinetic, kGravity, kBoomElastic, kLuffingRope, kHoistRope, 
 
 const ChannelTable& OutputChannels();
 const ChannelTable& EnergyChannels();
+// The drive channel of a variant: "torque" (m_N g r_b) or "acceleration" (rad/s^2).
+ChannelTable DriveChannels(bool torque_variant);
 
 // Static equilibrium found for the initial state.
 struct InitialEquilibrium {

@@ -38,7 +38,8 @@ inline double StaticTorque(const OnshoreCraneParams& p) {
   return p.load.mass * p.gravity * p.winch.radius;  // N m
 }
 
-// The optimum of MODELS.md 4.5 (beta = pi/2), in units of m_N g r_b.
+// The optimum reported by an independent research simulation of the proposed model (beta = pi/2;
+// docs/onshore-crane.md), in units of m_N g r_b.
 inline std::vector<double> ReferenceOptimum() {
   return {0.2797, 0.1000, 0.7000, 0.9000, 1.3000, 0.6000, 0.3000, 0.2000};
 }

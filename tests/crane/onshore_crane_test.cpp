@@ -1,5 +1,5 @@
 // Behaviour of the onshore crane against closed forms and independent computations
-// (MODELS.md 4.3-4.6). Every trajectory is also checked for validity (rope never pushes, deck
+// (docs/onshore-crane.md). Every trajectory is also checked for validity (rope never pushes, deck
 // never pulls).
 #include "crane/onshore/onshore_crane.h"
 
@@ -86,9 +86,10 @@ TEST(OnshoreCrane, InvalidOptionsAndParametersNameTheField) {
   EXPECT_THROW(sim.Run(zero, o), std::invalid_argument);
 }
 
-// MODELS.md 4.3/4.4: the initial state is a static equilibrium; with m = 0 the luffing tension
-// follows from the moment balance about the foot, S_L = g S_1 cos(phi0) / (e_L . dr_T/dphi),
-// about 52.1 kN with the default data, and the hoist rope is just taut.
+// The initial state is a static equilibrium (docs/onshore-crane.md, analytic checks); with m = 0
+// the luffing tension follows from the moment balance about the foot,
+// S_L = g S_1 cos(phi0) / (e_L . dr_T/dphi), about 52.1 kN with the default data, and the hoist
+// rope is just taut.
 TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
   const OnshoreCraneParams p;
   const double c = std::cos(p.phi0), s = std::sin(p.phi0);
@@ -100,7 +101,7 @@ TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
   const OnshoreModel rigid(p, kRigid);
   constexpr double kRoundOff = 1e-9;  // relative; closed form vs Newton on the same equations
   EXPECT_NEAR(rigid.Equilibrium().luffing_tension, S_L, kRoundOff * S_L);
-  EXPECT_NEAR(S_L, 52.1e3, 0.05e3);  // MODELS.md 4.4
+  EXPECT_NEAR(S_L, 52.1e3, 0.05e3);  // docs/onshore-crane.md, analytic checks
   const double y_N = p.deck.mean_level + p.deck.heave_amplitude - p.load.mass * p.gravity /
                                                                     p.deck.contact_stiffness;
   const double l_u0 = (p.winch.drum - tip).norm() + (tip.y() - y_N);
@@ -126,15 +127,15 @@ TEST(OnshoreCrane, InitialStateIsTheStaticEquilibrium) {
     EXPECT_NEAR(out[onshore::kYNDot], out[onshore::kYDDot], 1e-12);
   }
   // The boom sags under its weight the same in both forms (m = 3 keeps 99.9 % of the static
-  // compliance, MODELS.md 3.2; the modal form also lacks the P-delta effect, ~3 %).
+  // compliance, docs/rfe-model.md sec. 10; the modal form also lacks the P-delta effect, ~3 %).
   const OnshoreModel modal(p, kModal3), full(p, kFull20);
   EXPECT_GT(modal.Equilibrium().tip_deflection, 0.0);
   EXPECT_NEAR(modal.Equilibrium().tip_deflection, full.Equilibrium().tip_deflection,
               0.05 * std::abs(full.Equilibrium().tip_deflection));
 }
 
-// Static hang (MODELS.md 4.6): drum locked, no heave, load off the deck at rest: after the
-// damped transients the elongation is m_N g / k_r, i.e. the ratio of (17) is 1.
+// Static hang (docs/onshore-crane.md, analytic checks): drum locked, no heave, load off the deck at
+// rest: after the damped transients the elongation is m_N g / k_r, i.e. the ratio of (17) is 1.
 void CheckStaticHang(const ModelOptions& form) {
   OnshoreCraneParams p;
   p.deck.heave_amplitude = 0.0;
@@ -176,7 +177,7 @@ TEST(OnshoreCrane, StaticHangElongationIsTheStaticOne) {
   CheckStaticHang(kModal3);
 }
 
-// Constant-speed kinematic lift from a fixed deck, rigid boom, no damping (MODELS.md 4.6):
+// Constant-speed kinematic lift from a fixed deck, rigid boom, no damping (docs/onshore-crane.md):
 // Omega = 1 + v omega / g with omega = sqrt(k_r / m_N) at lift-off.
 TEST(OnshoreCrane, KinematicLiftOverloadFactorMatchesClosedForm) {
   OnshoreCraneParams p = testing::Undamped(OnshoreCraneParams());
@@ -214,15 +215,15 @@ TEST(OnshoreCrane, KinematicLiftOverloadFactorMatchesClosedForm) {
   ASSERT_GT(max.t_lift, 0.0);
   const double omega = std::sqrt(max.k_lift / p.load.mass);
   const double expected = 1.0 + v * omega / p.gravity;  // 1.415 here
-  // 1 %: MODELS.md 4.6; the remaining differences are the stiff but finite deck and tip and the
-  // ~0.2 % change of k_r during the overshoot.
+  // 1 % (docs/onshore-crane.md); the remaining differences are the stiff but finite deck and tip
+  // and the ~0.2 % change of k_r during the overshoot.
   EXPECT_NEAR(max.omega_max, expected, 0.01 * expected);
 }
 
-// MODELS.md 4.5 (an independent research simulation of this proposed model): the initial torque
-// drive gives Omega = 1.7089 (m = 0, infeasible) and the reported optimum 1.2926 (m = 0) and
-// 1.2821 (m = 3), feasible. Those are 4-digit values of another code; 0.1 % covers rounding and
-// the small differences of the modal constants.
+// An independent research simulation of this proposed model (docs/onshore-crane.md): the
+// initial torque drive gives Omega = 1.7089 (m = 0, infeasible) and the reported optimum 1.2926
+// (m = 0) and 1.2821 (m = 3), feasible. Those are 4-digit values of another code; 0.1 % covers
+// rounding and the small differences of the modal constants.
 TEST(OnshoreCrane, ReferenceValuesOfTheProposedModel) {
   constexpr double kReference = 1e-3;
   const OnshoreCraneParams p;
@@ -242,7 +243,7 @@ TEST(OnshoreCrane, ReferenceValuesOfTheProposedModel) {
   EXPECT_NEAR(r3.objective, 1.2821, kReference * 1.2821);
   EXPECT_TRUE(r0.feasible) << r0.BriefReport();
   EXPECT_TRUE(r3.feasible) << r3.BriefReport();
-  EXPECT_NEAR(r0.MetricOr("final_height"), 0.065, 0.005);  // MODELS.md 4.5: y_N(t_B) = 0.065 m
+  EXPECT_NEAR(r0.MetricOr("final_height"), 0.065, 0.005);  // reference: y_N(t_B) = 0.065 m
   EXPECT_GT(r0.MetricOr("lift_off_time"), 0.0);
   EXPECT_LT(r0.MetricOr("lift_off_time"), p.lift.t_R);
   EXPECT_EQ(r0.constraints.size(), 4u);
@@ -279,8 +280,8 @@ TEST(OnshoreCrane, AccelerationVariantComputesTheNeededTorque) {
   EXPECT_GT(r.MetricOr("max_torque"), testing::StaticTorque(p));
 }
 
-// Rows every output_dt with the DESIGN.md 7 columns (t and the output channels marked for the
-// trajectory), first at t_A, last at t_B.
+// Rows every output_dt with the trajectory columns of docs/architecture.md (t and the output
+// channels marked for the trajectory), first at t_A, last at t_B.
 TEST(Simulator, TrajectoryRows) {
   const OnshoreCraneParams p;
   const OnshoreModel crane(p, kRigid);

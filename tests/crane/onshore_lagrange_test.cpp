@@ -1,5 +1,6 @@
 // The equations of motion of every form against the Lagrange equations of the 2nd kind built
-// from explicit kinetic and potential energies written here (MODELS.md 2.4, 3.2, 4.2):
+// from explicit kinetic and potential energies written here (docs/rfe-model.md,
+// docs/onshore-crane.md):
 //   d/dt (dT/dq') - dT/dq + dV/dq = Q_nc
 // with T(q, q') = 1/2 q'^T A(q) q' (A from T by polarisation, exact for a quadratic form),
 // dA/dt, dT/dq and dV/dq by central differences, at random states with the rope taut and the load
@@ -66,7 +67,7 @@ Energy ReducedEnergy(const OnshoreModel& crane, double t, double k_frozen) {
   Energy e;
   e.T = [&crane, &b, m](const VectorXd& q, const VectorXd& v) {
     const VectorXd p = q.segment(4, m), pd = v.segment(4, m);
-    // MODELS 3.2: T_boom = 1/2 [(J_O + p.p) phi'^2 + 2 phi' h.p' + p'.p']
+    // docs/rfe-model.md sec. 6: T_boom = 1/2 [(J_O + p.p) phi'^2 + 2 phi' h.p' + p'.p']
     return 0.5 * ((b.J_O + p.squaredNorm()) * v[0] * v[0] + 2.0 * v[0] * b.h.dot(pd) +
                   pd.squaredNorm()) +
            CommonKinetic(crane.Params(), v);

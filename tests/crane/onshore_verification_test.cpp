@@ -1,5 +1,5 @@
 // Verification of the onshore crane by energy balance, an independently written rigid-boom
-// model, reduced vs full forms, and step-size convergence (MODELS.md 3.2, 4.2, 6).
+// model, reduced vs full forms, and step-size convergence (docs/onshore-crane.md).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -96,7 +96,7 @@ void CheckEnergyBalance(const ModelOptions& o, double dt, double t_end) {
   system->Energies(t_end, x.head(n), energies);
   const double E1 = energies.sum();
   const double work = x[n] + x[n + 1] + x[n + 2];
-  // 1e-6 of the drive's work (MODELS 4.6 / brief); RK4 at this step is far more accurate away
+  // 1e-6 of the drive's work (docs/onshore-crane.md); RK4 at this step is far more accurate away
   // from the kinks of the unilateral forces, where the error is O(h^2) per event.
   constexpr double kBalance = 1e-6;
   EXPECT_NEAR(E1 - E0, work, kBalance * std::abs(x[n]))
@@ -129,7 +129,7 @@ TEST(OnshoreVerification, EnergyBalanceFull) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// A rigid-boom onshore crane written from scratch here from MODELS.md 4.2-4.3 (uniform boom +
+// A rigid-boom onshore crane written from scratch here from docs/onshore-crane.md (uniform boom +
 // tip mass, J_O = m_B L^2/3 + m_T L^2, S_1 = m_B L/2 + m_T L), integrated by a hand-written RK4.
 struct IndependentRigidCrane {
   OnshoreCraneParams p;
@@ -296,7 +296,8 @@ TEST(OnshoreVerification, AllModesReproduceTheFullModelInSmallMotion) {
 }
 
 // A slow lift (the reference optimum): the m = 3 model's rope force agrees with the full
-// 20-element model to 1 % (DESIGN.md 1: the reduced model is good enough to optimise on).
+// 20-element model to 1 % (the paper's two-model approach: the reduced model is good enough to
+// optimise on).
 TEST(OnshoreVerification, ThreeModesAgreeWithTheFullModelOnASlowLift) {
   const OnshoreCraneParams p;
   const OnshoreModel modal(p, testing::Modal(3));
@@ -362,8 +363,8 @@ TEST(OnshoreVerification, ConvergesWithTheStepSize) {
     ASSERT_TRUE(PhysicallyValid(r));
     omega.push_back(r.objective);
   }
-  // Across the events the max is sampled on the grid: no clean order, but MODELS.md 6 promises 4
-  // digits from 2 ms down.
+  // Across the events the max is sampled on the grid: no clean order, but docs/onshore-crane.md
+  // (analytic checks) promises 4 digits from 2 ms down.
   constexpr double kFourDigits = 1e-4;
   EXPECT_NEAR(omega[0], omega[2], kFourDigits * omega[2]);
   EXPECT_NEAR(omega[1], omega[2], kFourDigits * omega[2]);

@@ -1,5 +1,5 @@
-// Modal analysis and modal basis of the clamped RFE boom (MODELS.md 3.1-3.2): closed-form and
-// tabulated references, orthogonality, dense/sparse agreement, and the floating-frame system.
+// Modal analysis and modal basis of the clamped RFE boom (docs/rfe-model.md sec. 6): closed-form
+// and tabulated references, orthogonality, dense/sparse agreement, and the floating-frame system.
 #include "modal/modal_analysis.h"
 
 #include <cmath>
@@ -24,7 +24,7 @@ using rfe::RfeModel;
 constexpr double kOrthogonality = 1e-10;
 // Dense (QR) and sparse (Lanczos, tol 1e-13) are two independent solvers of one problem.
 constexpr double kPathAgreement = 1e-8;
-// Table values of MODELS.md are printed to 6 significant digits.
+// Table values of docs/rfe-model.md sec. 10 are printed to 6 significant digits.
 constexpr double kTable = 2e-6;
 
 BeamSpec Uniform(int n) {
@@ -55,7 +55,7 @@ double Relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 TEST(ModalAnalysis, UniformCantileverFrequenciesOnBothPaths) {
   const RfeModel model = RfeModel::Build(Uniform(20));
-  const double table[4] = {3.51803, 22.07845, 61.89879, 121.45115};  // MODELS.md 2.5
+  const double table[4] = {3.51803, 22.07845, 61.89879, 121.45115};  // docs/rfe-model.md sec. 10
   for (EigenMethod m : {EigenMethod::kDense, EigenMethod::kSparse}) {
     const ModalResult r = ModalAnalysis(model, 4, With(m));
     ASSERT_TRUE(r.Ok()) << r.message;
@@ -107,7 +107,7 @@ TEST(ModalAnalysis, AutomaticChoiceFollowsTheThreshold) {
   EXPECT_EQ(ModalAnalysis(RfeModel::Build(Uniform(3)), 3, With(EigenMethod::kSparse)).method,
             "dense");
   const ModalResult one = ModalAnalysis(RfeModel::Build(Uniform(1)), 1);
-  EXPECT_NEAR(one.omega[0], std::sqrt(24.0), 1e-12);  // MODELS.md 2.5, n = 1
+  EXPECT_NEAR(one.omega[0], std::sqrt(24.0), 1e-12);  // docs/rfe-model.md sec. 10, n = 1
 }
 
 TEST(ModalAnalysis, BadArgumentsThrow) {
@@ -126,7 +126,7 @@ TEST(ModalAnalysis, BadArgumentsThrow) {
 }
 
 TEST(ModalBasis, ConstantsMatchTheContinuumTable) {
-  // MODELS.md 3.1 (L = rhoA = EI = 1, n = 20): psi(L), int psi = d, and the tip values.
+  // docs/rfe-model.md sec. 10 (L = rhoA = EI = 1, n = 20): psi(L), int psi = d, and the tip values.
   const RfeModel model = RfeModel::Build(Uniform(20));
   const ModalBasis b = ComputeModalBasis(model, 4);
   const double psi_l[4] = {2.00057, 2.00197, 2.00308, 2.00382};
@@ -150,9 +150,9 @@ TEST(ModalBasis, ConstantsMatchTheContinuumTable) {
 }
 
 TEST(ModalBasis, RotationCouplingIsTheFirstMomentOfTheModes) {
-  // h_k = sum_i [m_i x_Ci w_Ci + I_Ci theta_i] -> int x psi dm: MODELS.md 3.1 table (n = 20 RFE
-  // 0.56877, 0.09089, 0.03257, 0.01670; exact 0.568826, 0.090767, 0.032416, 0.016542). The error
-  // is O(1/n^2): from n = 20 to 80 it must fall by more than 10 (16 asymptotically; 14.7 for
+  // h_k = sum_i [m_i x_Ci w_Ci + I_Ci theta_i] -> int x psi dm: docs/rfe-model.md sec. 10 (n = 20
+  // RFE 0.56877, 0.09089, 0.03257, 0.01670; exact 0.568826, 0.090767, 0.032416, 0.016542). The
+  // error is O(1/n^2): from n = 20 to 80 it must fall by more than 10 (16 asymptotically; 14.7 for
   // mode 4 measured).
   const double rfe20[4] = {0.56877, 0.09089, 0.03257, 0.01670};
   const double exact[4] = {0.568826, 0.090767, 0.032416, 0.016542};
@@ -185,7 +185,7 @@ TEST(ModalBasis, StiffnessProportionalDampingIsBetaOmegaSquared) {
 }
 
 TEST(ModalBasis, TipComplianceTruncationMatchesTable) {
-  // MODELS.md 3.2: sum_k psi_Tk^2 / omega_k^2 over t^T K^-1 t, m = 1..4.
+  // docs/rfe-model.md sec. 10: sum_k psi_Tk^2 / omega_k^2 over t^T K^-1 t, m = 1..4.
   const RfeModel model = RfeModel::Build(Uniform(20));
   const ModalBasis b = ComputeModalBasis(model, 20);
   const Eigen::VectorXd t = model.TransverseInfluence(1.0);
@@ -201,9 +201,9 @@ TEST(ModalBasis, TipComplianceTruncationMatchesTable) {
   EXPECT_NEAR(sum / full, 1.0, 1e-12);  // all modes: the full static compliance
 }
 
-// Coupled [phi, p] system of a boom with a free foot (MODELS.md 3.2): mass [[J_O, h^T],[h, I]],
-// stiffness diag(0, Omega^2); the flexible frequencies (rigid mode dropped) by the Schur
-// complement on phi: K_p v = w^2 (I - h h^T / J_O) v.
+// Coupled [phi, p] system of a boom with a free foot (docs/rfe-model.md sec. 6): mass
+// [[J_O, h^T],[h, I]], stiffness diag(0, Omega^2); the flexible frequencies (rigid mode dropped)
+// by the Schur complement on phi: K_p v = w^2 (I - h h^T / J_O) v.
 Eigen::VectorXd FloatingFrameFrequencies(const ModalBasis& b) {
   const int m = b.modes;
   const Eigen::MatrixXd mass =
@@ -240,7 +240,7 @@ TEST(ModalBasis, AllModesReproduceTheFullLinearModel) {
   // With m = n the congruence diag(1, V) maps the modal [phi, p] system onto the full linear RFE
   // system in [theta_0, phi_1..phi_n]: mass [[J_O, M0^T],[M0, M]], so its frequencies (and
   // the mass block itself) agree to round-off.
-  constexpr double kFullModel = 1e-9;  // MODELS.md 8
+  constexpr double kFullModel = 1e-9;  // docs/rfe-model.md sec. 10
   const RfeModel model = RfeModel::Build(Stepped(30));
   const ModalBasis b = ComputeModalBasis(model, 30);
   const Eigen::MatrixXd v = b.shapes;
@@ -262,7 +262,7 @@ TEST(ModalBasis, AllModesEqualTheLinearisedPlanarChain) {
   // The nonlinear chain (rfe/planar_chain.h) linearised at q = 0 with theta_0 free: its mass
   // matrix H(0) transformed by diag(1, V) must be the modal block [[J_O, h^T], [h, I]], and its
   // flexible frequencies (stiffness diag(0, c) from finite differences of the bias) those of the
-  // floating-frame system with m = n, to 1e-9 (MODELS.md 8).
+  // floating-frame system with m = n, to 1e-9 (docs/rfe-model.md sec. 10).
   constexpr double kFullModel = 1e-9;
   const RfeModel model = RfeModel::Build(Stepped(24));
   const int n = model.ElementCount();

@@ -1,5 +1,5 @@
-// Drive parameterisations: piecewise linear (eq. 21) and cubic spline (eqs. 8-10, MODELS.md 1.2),
-// checked against closed-form polynomials that the spline conditions reproduce exactly.
+// Drive parameterisations: piecewise linear (eq. 21) and cubic spline (eqs. 8-10, docs/rfe-model.md
+// sec. 8), checked against closed-form polynomials that the spline conditions reproduce exactly.
 #include "optim/drive_function.h"
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// Hooke-Jeeves (MODELS.md 7.1/7.2) on problems with known optima, its exact evaluation order,
-// determinism and thread-count independence.
+// Hooke-Jeeves (docs/optimisation.md, docs/rfe-model.md sec. 9) on problems with known optima, its
+// exact evaluation order, determinism and thread-count independence.
 #include "optim/hooke_jeeves.h"
 
 #include <cmath>
@@ -28,7 +28,7 @@ HookeJeevesOptions Tight(int max_evaluations = 20000) {
 }
 
 TEST(HookeJeeves, FollowsTheDocumentedEvaluationOrder) {
-  // f = (x - 0.3)^2 on [0, 1], x0 = 0, step 0.1 (MODELS.md 7.1), traced by hand:
+  // f = (x - 0.3)^2 on [0, 1], x0 = 0, step 0.1 (docs/optimisation.md), traced by hand:
   // base 0; explore +0.1 -> 0.1 accepted; pattern 0.2, explore +0.1 -> 0.3 accepted (better than
   // base 0.1); pattern 0.5, explore 0.6 (no), 0.4 (better than 0.5) -> 0.4 not better than base
   // 0.3: back to 0.3; explore 0.4, 0.2 fail -> step 0.05: 0.35, 0.25 fail -> step 0.025 ...

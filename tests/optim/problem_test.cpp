@@ -1,4 +1,4 @@
-// Problem definition: validation messages and the exterior penalty of MODELS.md 7.2.
+// Problem definition: validation messages and the exterior penalty of docs/rfe-model.md sec. 9.
 #include "optim/problem.h"
 
 #include <memory>

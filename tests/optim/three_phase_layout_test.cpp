@@ -1,5 +1,5 @@
-// Three-phase drive structure (paper section 4, Fig. 3; MODELS.md 1.3) and the exact elimination
-// of the drum-stop equality (eq. 19) through the integral-coefficient vector.
+// Three-phase drive structure (paper section 4, Fig. 3; docs/rfe-model.md sec. 8) and the exact
+// elimination of the drum-stop equality (eq. 19) through the integral-coefficient vector.
 #include "optim/three_phase_layout.h"
 
 #include <cmath>

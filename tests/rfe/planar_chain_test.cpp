@@ -1,6 +1,6 @@
-// Planar RFE chain (MODELS.md 2.4): the O(n) articulated-body forward dynamics against the mass
-// matrix and the Newton-Euler bias (two independent formulations), the mass matrix against the
-// kinetic energy, Jacobians against finite differences, the linearisation against RfeModel's
+// Planar RFE chain (docs/rfe-model.md sec. 4): the O(n) articulated-body forward dynamics against
+// the mass matrix and the Newton-Euler bias (two independent formulations), the mass matrix against
+// the kinetic energy, Jacobians against finite differences, the linearisation against RfeModel's
 // linear matrices, and energy conservation of a free swinging chain in large rotations.
 #include "rfe/planar_chain.h"
 
@@ -64,6 +64,39 @@ TEST(PlanarChain, ForwardDynamicsSolvesMassMatrixAgainstBias) {
     Eigen::VectorXd tau_back(nb);
     ChainInverseDynamics(model, ws, s.q, s.v, qdd, g, forces, tau_back);
     EXPECT_LT((tau_back - tau).norm(), kRoundOff * (tau.norm() + b.norm())) << trial;
+  }
+}
+
+// Joint 0 prescribed (a boom luffed by its cylinders): the other accelerations against the dense
+// partitioned solve H_rr qdd_r = tau_r - b_r - H_r0 qdd_0, and the returned joint-0 torque
+// against the inverse dynamics of the result.
+TEST(PlanarChain, PrescribedFirstJointSolvesThePartitionedSystem) {
+  const RfeModel model = RfeModel::Build(Boom(12, true));
+  PlanarChainWorkspace ws(model);
+  const int nb = ws.bodies;
+  std::mt19937 rng(23);
+  const Eigen::Vector2d g(0.4, -9.81);  // gravity minus a base acceleration
+  const std::vector<PointForce> forces = {{30.0, {-2e4, 3e4}}, {model.Sdes()[5].x, {5e3, -1e3}}};
+  for (int trial = 0; trial < 10; ++trial) {
+    const State s = RandomState(nb, rng);
+    const Eigen::VectorXd tau = Eigen::VectorXd::Random(nb) * 1e4;
+    const double qdd0 = 0.7 * (trial - 5);
+    Eigen::VectorXd qdd(nb), b(nb);
+    Eigen::MatrixXd h(nb, nb);
+    ChainKinematics(model, Eigen::Vector2d(3.0, -1.0), s.q, s.v, ws);
+    const double torque =
+        ChainForwardDynamicsPrescribedAfterKinematics(model, ws, s.q, s.v, qdd0, g, forces, tau, qdd);
+    EXPECT_EQ(qdd[0], qdd0);
+    ChainMassMatrix(model, ws, s.q, h);
+    ChainBiasForces(model, ws, s.q, s.v, g, forces, b);
+    const int r = nb - 1;
+    const Eigen::VectorXd rest = h.bottomRightCorner(r, r).llt().solve(
+        tau.tail(r) - b.tail(r) - h.bottomLeftCorner(r, 1) * qdd0);
+    EXPECT_LT((qdd.tail(r) - rest).norm(), kRoundOff * rest.norm()) << trial;
+    Eigen::VectorXd tau_back(nb);
+    ChainInverseDynamics(model, ws, s.q, s.v, qdd, g, forces, tau_back);
+    EXPECT_NEAR(tau_back[0] - tau[0], torque, kRoundOff * (tau.norm() + b.norm())) << trial;
+    EXPECT_LT((tau_back.tail(r) - tau.tail(r)).norm(), kRoundOff * (tau.norm() + b.norm())) << trial;
   }
 }
 

@@ -1,5 +1,6 @@
 // RfeModel: primary/secondary division, sde coefficients, rfe inertia and the linear clamped
-// matrices, against closed forms (MODELS.md 2.5, 8) and an independent Hermite-cubic FE beam.
+// matrices, against closed forms (docs/rfe-model.md sec. 10) and an independent
+// Hermite-cubic FE beam.
 #include "rfe/rfe_model.h"
 
 #include <cmath>
@@ -16,7 +17,7 @@
 namespace rfekit::rfe {
 namespace {
 
-// Euler-Bernoulli clamped-free (beta_n L)^2 (MODELS.md 8).
+// Euler-Bernoulli clamped-free (beta_n L)^2 (docs/rfe-model.md sec. 10).
 constexpr double kClampedFree[4] = {3.516015, 22.034492, 61.697214, 120.901916};
 // Table values are printed to 6 significant digits.
 constexpr double kTableTolerance = 2e-6;
@@ -63,7 +64,7 @@ Eigen::VectorXd PinnedFreeFrequencies(const RfeModel& model, int k) {
 double Relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 TEST(RfeModel, UniformCantileverMatchesTheConvergenceTable) {
-  // MODELS.md 2.5, n = 20 (L = EI = rhoA = 1).
+  // docs/rfe-model.md sec. 10, n = 20 (L = EI = rhoA = 1).
   const Eigen::VectorXd w = ClampedFrequencies(RfeModel::Build(Uniform(20)), 4);
   const double table[4] = {3.51803, 22.07845, 61.89879, 121.45115};
   const double error_percent[3] = {0.057, 0.199, 0.327};
@@ -72,7 +73,7 @@ TEST(RfeModel, UniformCantileverMatchesTheConvergenceTable) {
     const double e = (w[j] - kClampedFree[j]) / kClampedFree[j];
     EXPECT_NEAR(100.0 * e, error_percent[j], 0.0006) << j;  // table rounded to 0.001 %
     EXPECT_GT(e, 0.0);
-    EXPECT_LT(e, 0.0035);  // MODELS.md 8: within 0.35 % for modes 1-3 at n = 20
+    EXPECT_LT(e, 0.0035);  // docs/rfe-model.md sec. 10: within 0.35 % for modes 1-3 at n = 20
   }
 }
 
@@ -94,7 +95,7 @@ TEST(RfeModel, FrequenciesConvergeFromAboveAtSecondOrder) {
 }
 
 TEST(RfeModel, StaticTipLoadDeflectionIsTheMidpointRule) {
-  // delta = t^T K^-1 t P = (P L^3 / 3EI)(1 - 1/(4 n^2)) (MODELS.md 2.5).
+  // delta = t^T K^-1 t P = (P L^3 / 3EI)(1 - 1/(4 n^2)) (docs/rfe-model.md sec. 10).
   const double length = 30.0, ei = 1.5e9, p = 1e5;
   for (int n : {1, 2, 3, 5, 10, 20}) {
     const RfeModel model = RfeModel::Build(Uniform(n, length, ei, 297.0));
@@ -107,7 +108,7 @@ TEST(RfeModel, StaticTipLoadDeflectionIsTheMidpointRule) {
 
 TEST(RfeModel, UniformLoadDeflectionMatchesClosedForm) {
   // Self weight q = g rhoA: generalised sde loads g D1, delta = t^T K^-1 g D1
-  // = (q L^4 / 8EI)(1 - 1/(2 n^2)) (MODELS.md 2.5).
+  // = (q L^4 / 8EI)(1 - 1/(2 n^2)) (docs/rfe-model.md sec. 10).
   const double length = 30.0, ei = 1.5e9, mu = 297.0, g = 9.81;
   for (int n : {1, 2, 3, 5, 10, 20}) {
     const RfeModel model = RfeModel::Build(Uniform(n, length, ei, mu));
@@ -119,8 +120,8 @@ TEST(RfeModel, UniformLoadDeflectionMatchesClosedForm) {
 }
 
 TEST(RfeModel, TipMassCantileverMatchesReferenceErrors) {
-  // mu = M_t / (rho A L) = 1: (beta_1 L)^2 = 1.557298; RFE errors n = 5/10/20/40 from MODELS.md
-  // 2.5 (printed to 0.001 %).
+  // mu = M_t / (rho A L) = 1: (beta_1 L)^2 = 1.557298; RFE errors n = 5/10/20/40 from
+  // docs/rfe-model.md sec. 10 (printed to 0.001 %).
   const double exact = 1.557298;
   const int ns[4] = {5, 10, 20, 40};
   const double error_percent[4] = {0.579, 0.144, 0.036, 0.009};
@@ -133,7 +134,7 @@ TEST(RfeModel, TipMassCantileverMatchesReferenceErrors) {
 }
 
 TEST(RfeModel, PinnedFreeBeamConvergesFromBelow) {
-  // MODELS.md 2.5: exact (beta L)^2 = 15.41821, 49.96486, 104.2477.
+  // docs/rfe-model.md sec. 10: exact (beta L)^2 = 15.41821, 49.96486, 104.2477.
   const double n5[3] = {15.4148, 49.8310, 102.33};
   const double n20[3] = {15.4182, 49.9643, 104.243};
   const Eigen::VectorXd w5 = PinnedFreeFrequencies(RfeModel::Build(Uniform(5)), 3);
@@ -144,11 +145,11 @@ TEST(RfeModel, PinnedFreeBeamConvergesFromBelow) {
     EXPECT_NEAR(w20[j], n20[j], j < 2 ? 1e-4 : 1e-3) << j;
     EXPECT_LT(w20[j], exact[j]);
   }
-  EXPECT_LT(Relative(w20[0], exact[0]), 2e-4);  // MODELS.md 8: within 0.02 % for mode 1
+  EXPECT_LT(Relative(w20[0], exact[0]), 2e-4);  // within 0.02 % for mode 1 (docs/rfe-model.md)
 }
 
 TEST(RfeModel, AxialChainMatchesLumpedClosedForm) {
-  // omega_k = 2 n sin((2k-1) pi / (4n)) sqrt(E/rho) / L (MODELS.md 2.5, 8).
+  // omega_k = 2 n sin((2k-1) pi / (4n)) sqrt(E/rho) / L (docs/rfe-model.md sec. 10).
   const double length = 2.0, ea = 4e8, mu = 80.0;  // E/rho = EA / rhoA
   for (int n : {5, 10, 20}) {
     BeamSpec spec = Uniform(n, length, 1e6, mu);

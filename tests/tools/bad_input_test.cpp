@@ -1,6 +1,6 @@
-// Bad input at the command line (issue 7, DESIGN.md 7): every file under tests/data/bad/ and every
-// bad option is run through the rfekit binary; each must exit with code 2, print one message
-// (plus at most a hint line) naming the file:line:column (or the option), the key, what was
+// Bad input at the command line (issue 7, docs/reliability.md): every file under tests/data/bad/
+// and every bad option is run through the rfekit binary; each must exit with code 2, print one
+// message (plus at most a hint line) naming the file:line:column (or the option), the key, what was
 // expected and what was found, and write nothing to the output folder.
 #include <unistd.h>
 

@@ -1,7 +1,8 @@
-// `rfekit bench` (DESIGN.md 7): the JSON contract (models named rigid, modal-3, full, full-5x with
-// {name, dof, rhs_ns, lift_seconds, steps, integrator}, ratios, the same-integrator list and the
-// machine), on a 4-element copy of the built-in model with one repetition so that it runs in
-// about a second. Timings themselves are never asserted (they are measurements, not results).
+// `rfekit bench` (docs/architecture.md): the JSON contract (models named rigid, modal-3, full,
+// full-5x with {name, dof, rhs_ns, lift_seconds, steps, integrator}, ratios, the same-integrator
+// list and the machine), on a 4-element copy of the built-in model with one repetition so that it
+// runs in about a second. Timings themselves are never asserted (they are measurements, not
+// results).
 #include <filesystem>
 #include <fstream>
 #include <sstream>

@@ -1,4 +1,4 @@
-// The command-line contract of DESIGN.md section 7: --help, --version, exit codes.
+// The command-line contract (docs/architecture.md): --help, --version, exit codes.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

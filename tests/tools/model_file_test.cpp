@@ -107,7 +107,7 @@ TEST(ModelFile, BuiltinModelIsTheOnshoreExample) {
 }
 
 TEST(ModelFile, OnshoreExampleValuesAreTheProposalOfModels44) {
-  // Independent of the struct: the numbers of MODELS.md 4.4 / DESIGN.md 5.1 typed in here.
+  // Independent of the struct: the proposed parameter set of docs/onshore-crane.md typed in here.
   const auto p = test::LoadOnshoreParams(kSourceDir / "examples/onshore.toml");
   constexpr double kRoundOff = 1e-12;  // relative, decimal -> double conversions
   EXPECT_NEAR(p.phi0, std::numbers::pi / 3.0, kRoundOff);

@@ -1,4 +1,4 @@
-// Outputs are written atomically and never half-written (DESIGN.md 7, issue 7).
+// Outputs are written atomically and never half-written (docs/reliability.md, issue 7).
 #include <signal.h>
 #include <unistd.h>
 

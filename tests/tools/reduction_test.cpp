@@ -1,7 +1,8 @@
 // The model-reduction study (tools/study/reduction.h, `rfekit reduction`):
-//  - free-foot coupled frequencies (MODELS.md 3.2) of the full RFE chain against an independent
-//    dense eigen-solve of the uncondensed chain written here, and against the pinned-free
-//    Euler-Bernoulli beam (tan(beta L) = tanh(beta L)), with the rate of the RFE method;
+//  - free-foot coupled frequencies (docs/rfe-model.md sec. 10) of the full RFE chain against an
+//    independent dense eigen-solve of the uncondensed chain written here, and against the
+//    pinned-free Euler-Bernoulli beam (tan(beta L) = tanh(beta L)), with the rate of the RFE
+//    method;
 //  - the reduced model's free-foot frequencies: Rayleigh-Ritz upper bounds that fall
 //    monotonically with m and equal the full model's with all modes;
 //  - the crane-level linearisation about the hanging load against closed forms (pendulum
@@ -46,7 +47,7 @@ using crane::onshore::OnshoreCrane;
 using crane::onshore::OnshoreCraneParams;
 using rfekit::testing::RunRfekit;
 
-rfe::BeamSpec UnitBeam(int n) {  // L = rho A = EI = 1 (MODELS.md 3.1 check values)
+rfe::BeamSpec UnitBeam(int n) {  // L = rho A = EI = 1 (check values of docs/rfe-model.md sec. 10)
   rfe::BeamSpec spec;
   spec.elements = n;
   rfe::BeamSection section;
@@ -125,9 +126,9 @@ TEST(FreeFootFrequencies, FullChainMatchesAnIndependentDenseEigenSolve) {
   }
 }
 
-// MODELS.md 2.5: the pinned-free RFE chain converges from below (n = 10: 15.4180, 49.9564,
-// 104.16; n = 20: 15.4182, 49.9643, 104.243). Measured here: the error falls by 16 per halving
-// of the segments (fourth order), faster than the O(1/n^2) of the clamped beam.
+// docs/rfe-model.md sec. 10: the pinned-free RFE chain converges from below (n = 10: 15.4180,
+// 49.9564, 104.16; n = 20: 15.4182, 49.9643, 104.243). Measured here: the error falls by 16 per
+// halving of the segments (fourth order), faster than the O(1/n^2) of the clamped beam.
 TEST(FreeFootFrequencies, FullChainConvergesToThePinnedFreeBeamFromBelow) {
   const VectorXd f20 = FreeFootFrequencies(rfe::RfeModel::Build(UnitBeam(20)));
   const VectorXd f40 = FreeFootFrequencies(rfe::RfeModel::Build(UnitBeam(40)));
@@ -168,7 +169,7 @@ TEST(FreeFootFrequencies, ReducedFrequenciesFallMonotonicallyToTheFullModel) {
   }
   // All modes: the reduced model is the full linear chain in another basis.
   for (int i = 0; i < kN; ++i) EXPECT_NEAR(previous[i], full[i], kRoundOff * full[i]) << i;
-  // MODELS.md 3.2 table (independent research computation, 6 digits): m = 1 and m = 3.
+  // docs/rfe-model.md sec. 10 (independent research computation, 6 digits): m = 1 and m = 3.
   constexpr double kTable = 5e-5;
   EXPECT_NEAR(FreeFootFrequencies(modal::ComputeModalBasis(model, 1))[0], 20.4876, kTable * 20.5);
   const VectorXd f3 = FreeFootFrequencies(modal::ComputeModalBasis(model, 3));
@@ -241,7 +242,7 @@ TEST(LineariseHangingLoad, RigidCraneWithAStiffLuffingRopeGivesPendulumAndBounce
 
 // All modes in the reduced crane against the full crane: the two differ only by the full
 // model's exact large-rotation kinematics, chiefly the geometric softening of the compressed
-// boom (MODELS.md 3.4: a few per cent at most for these data).
+// boom (docs/rfe-model.md sec. 7: a few per cent at most for these data).
 TEST(LineariseHangingLoad, AllModesAgreeWithTheFullCraneUpToGeometricSoftening) {
   const OnshoreCraneParams p;
   constexpr int kN = 8;

@@ -1,5 +1,5 @@
-// Failures at run time (issue 7, DESIGN.md 7): a diverging simulation exits with code 1 and a
-// message naming the time, the step and the offending state component; the RK4 stability limit
+// Failures at run time (issue 7, docs/reliability.md): a diverging simulation exits with code 1 and
+// a message naming the time, the step and the offending state component; the RK4 stability limit
 // predicted from the model agrees with the modal analysis; a run killed with SIGINT/SIGTERM (at
 // any moment, including while it writes its outputs) leaves the earlier results of its output
 // folder intact or complete new ones, and no temporary file.

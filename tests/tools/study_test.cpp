@@ -1,6 +1,6 @@
 // The onshore study end to end (issue 5): a short lift with a small budget through the CLI,
-// checking the summary.json contract of DESIGN.md 7 and the files written; and the problem glue
-// (drive variants, exact drum stop in the acceleration variant) through the library.
+// checking the summary.json contract of docs/optimisation.md and the files written; and the problem
+// glue (drive variants, exact drum stop in the acceleration variant) through the library.
 #include <unistd.h>
 
 #include <cmath>

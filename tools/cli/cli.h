@@ -1,5 +1,5 @@
 #pragma once
-// The `rfekit` command line: one entry per subcommand (DESIGN.md section 7). Each command parses
+// The `rfekit` command line: one entry per subcommand (docs/architecture.md). Each command parses
 // its own options with Boost.Program_options and returns an exit code:
 //   0 success, 1 a run that failed (divergence, solver failure), 2 bad usage or bad input.
 

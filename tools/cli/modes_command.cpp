@@ -1,6 +1,6 @@
 // rfekit modes MODEL [--elements N] [--modes K] [--json FILE]: modal analysis of the boom clamped
-// at its foot (DESIGN.md 7), with the Euler–Bernoulli frequencies beside it for a single uniform
-// section without point masses.
+// at its foot (docs/rfe-model.md sec. 6), with the Euler–Bernoulli frequencies beside it for a
+// single uniform section without point masses.
 #include <chrono>
 #include <cmath>
 #include <cstdio>

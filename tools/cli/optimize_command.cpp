@@ -1,6 +1,6 @@
 // rfekit optimize [MODEL] [options]: the study — optimise the drive on the reduced model, then
-// replay the optimum on the full RFE model (DESIGN.md 7). With no MODEL it runs the study of the
-// built-in default model: the README's main job.
+// replay the optimum on the full RFE model (docs/optimisation.md). With no MODEL it runs the study
+// of the built-in default model: the README's main job.
 #include <cstdio>
 
 #include "optim/minimizer_registry.h"

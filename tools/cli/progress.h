@@ -1,6 +1,6 @@
 #pragma once
-// A progress line on stderr for long runs (DESIGN.md 7): rewritten in place at most ten times a
-// second, silenced by --quiet. Thread-safe.
+// A progress line on stderr for long runs (docs/architecture.md): rewritten in place at most ten
+// times a second, silenced by --quiet. Thread-safe.
 
 #include <chrono>
 #include <mutex>

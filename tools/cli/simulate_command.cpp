@@ -1,6 +1,6 @@
 // rfekit simulate [MODEL] [options] and rfekit verify MODEL --drive CSV: one simulation of a crane
 // of any kind with a given drive (default: the model's initial drive), writing trajectory.csv and
-// summary.json (DESIGN.md 7).
+// summary.json (docs/architecture.md).
 #include <chrono>
 #include <cstdio>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Outputs of `rfekit bench`: the JSON (DESIGN.md 7 fields: models {name, dof, rhs_ns,
+// Outputs of `rfekit bench`: the JSON (fields of docs/architecture.md: models {name, dof, rhs_ns,
 // lift_seconds, steps, integrator}, ratios), the table for stdout and the sweep's plot.
 
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
-// The registry of crane kinds (DESIGN.md 3, 4): what a model file's [crane] kind may name, and
-// the loader of each (in the kind's own folder under crane/). Adding a kind is one entry in
+// The registry of crane kinds (docs/architecture.md): what a model file's [crane] kind may name,
+// and the loader of each (in the kind's own folder under crane/). Adding a kind is one entry in
 // crane_kinds.cpp; a program may also register its own kinds at run time.
 
 #include <functional>

@@ -1,8 +1,8 @@
 #pragma once
 // The one exception type for bad user input (model files, drive CSV files): it names the file,
 // the line and column of the offending text, the key, what was expected (with its unit), what was
-// found, and optionally a hint. The CLI maps it to exit code 2 (DESIGN.md 7); library code never
-// prints it. Message format (one line, plus an optional hint line):
+// found, and optionally a hint. The CLI maps it to exit code 2 (docs/reliability.md); library code
+// never prints it. Message format (one line, plus an optional hint line):
 //
 //   FILE:LINE:COL: error: key 'boom.section[1].EI': expected a positive number (N m^2), found -3.0e8
 //     hint: did you mean 'mass_per_length'?

@@ -1,5 +1,5 @@
 #pragma once
-// Model files (DESIGN.md 4; every key in docs/model-files.md): TOML read with toml++. The file's
+// Model files (every key in docs/model-files.md): TOML read with toml++. The file's
 // [crane] kind names its crane kind ("onshore" when absent); the registry (crane_kinds.h) maps the
 // kind to the loader in the kind's folder under crane/, which reads its tables through the
 // crane::ParameterTable that this layer implements. Common to every kind and read here: [boom]

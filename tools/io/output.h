@@ -1,5 +1,5 @@
 #pragma once
-// Outputs that are never half-written (DESIGN.md section 7): every file goes to a temporary name
+// Outputs that are never half-written (docs/reliability.md): every file goes to a temporary name
 // in its destination folder and is renamed over the destination only when complete. An
 // interrupted run (SIGINT, SIGTERM) removes its temporary files and leaves earlier results intact.
 

@@ -1,6 +1,6 @@
 #pragma once
-// Outputs of simulations and studies of any crane kind (DESIGN.md 7): trajectory CSV files,
-// summary.json, drive.csv, plots (gnuplot) and report.html, all written atomically. Columns,
+// Outputs of simulations and studies of any crane kind (docs/architecture.md): trajectory CSV
+// files, summary.json, drive.csv, plots (gnuplot) and report.html, all written atomically. Columns,
 // units, constraints and metrics come from the kind's channel tables and criteria.
 
 #include <filesystem>
@@ -41,7 +41,7 @@ struct RunProvenance {
   nlohmann::json options;  // the effective options
 };
 
-// summary.json of the study (the contract fields of DESIGN.md 7 and more).
+// summary.json of the study (the contract fields listed in docs/optimisation.md, and more).
 nlohmann::json StudySummaryJson(const study::StudySummary& summary, const RunProvenance& provenance);
 
 // Writes summary.json, drive.csv, initial.csv, optimal.csv, rigid_optimal.csv (when run),

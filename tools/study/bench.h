@@ -1,5 +1,5 @@
 #pragma once
-// Timing of a crane kind's models on the same work (DESIGN.md 7 `rfekit bench`, 8 targets): one
+// Timing of a crane kind's models on the same work (`rfekit bench`, docs/benchmarks.md): one
 // right-hand-side evaluation (median over repeated timing loops) and one whole run of the
 // kind's initial drive (median over repeated runs), for the rigid boom, m = 3 modes and the full
 // RFE model at the model file's element count and at 5x it. Each model is timed with the

@@ -1,7 +1,7 @@
 #pragma once
-// The drive optimisation of any crane model as an optim::Problem (DESIGN.md 1, 3): glue between
-// crane/ (models, criteria) and optim/ (parameterisations, optimisers), written once for every
-// kind.
+// The drive optimisation of any crane model as an optim::Problem (docs/optimisation.md): glue
+// between crane/ (models, criteria) and optim/ (parameterisations, optimisers), written once for
+// every kind.
 //
 // Decision: the free nodal values of the problem's DriveParameterisation (linear end conditions
 // eliminated exactly). Objective: the criteria's objective of the simulated motion. Constraints,

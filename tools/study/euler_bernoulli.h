@@ -1,7 +1,7 @@
 #pragma once
-// Closed-form Euler–Bernoulli references for `rfekit modes` (MODELS.md 8): natural frequencies of
-// a uniform cantilever, omega_k = (beta_k L)^2 sqrt(EI / (rho A L^4)), with beta_k L the roots of
-// 1 + cos(beta L) cosh(beta L) = 0.
+// Closed-form Euler–Bernoulli references for `rfekit modes` (docs/rfe-model.md sec. 10): natural
+// frequencies of a uniform cantilever, omega_k = (beta_k L)^2 sqrt(EI / (rho A L^4)), with beta_k L
+// the roots of 1 + cos(beta L) cosh(beta L) = 0.
 
 #include <vector>
 

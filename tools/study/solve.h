@@ -1,5 +1,5 @@
 #pragma once
-// The study of any crane kind (DESIGN.md 1, 3; the paper's two-model approach): optimise the
+// The study of any crane kind (docs/architecture.md; the paper's two-model approach): optimise the
 // drive on the reduced model (m modes, or the rigid boom), then replay the optimum on the full
 // RFE model and compare. A library with no I/O of its own: `rfekit optimize` parses options,
 // calls Solve and writes what it returns; maps of base functions call RunCase per grid node.
