@@ -294,20 +294,25 @@ BoomModel BoomModel::Build(const rfe::BeamSpec& beam, BoomForm form, int modes, 
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
         b.rfe.StiffnessMatrix(), b.rfe.MassMatrix(), Eigen::EigenvaluesOnly);
     b.highest_frequency = std::sqrt(eig.eigenvalues().maxCoeff());
+    b.highest_frequency_clamped = b.highest_frequency;
   } else if (m > 0) {
     // The modal boom pinned at its foot: the modes' frequencies rise with the free rotation
     // (mass I - h h^T / J_O) and the stiffness-proportional damping gives the highest ones real
     // eigenvalues near -beta omega^2. An explicit step must resolve the largest |lambda| of
     // x' = [0 I; -M^-1 K, -M^-1 C] x, not only omega_m.
-    const Eigen::MatrixXd M =
-        Eigen::MatrixXd::Identity(m, m) - b.basis.h * b.basis.h.transpose() / b.basis.J_O;
-    const Eigen::MatrixXd Minv = M.inverse();
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
-    A.topRightCorner(m, m).setIdentity();
-    A.bottomLeftCorner(m, m) = -Minv * b.basis.omega.array().square().matrix().asDiagonal();
-    A.bottomRightCorner(m, m) = -Minv * b.basis.damping;
-    const double rho = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
-    b.highest_frequency = std::max(b.basis.omega.maxCoeff(), rho);
+    // With the angle prescribed the mass is I: the clamped modes.
+    const auto spectral_radius = [&](const Eigen::MatrixXd& M) {
+      const Eigen::MatrixXd Minv = M.inverse();
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+      A.topRightCorner(m, m).setIdentity();
+      A.bottomLeftCorner(m, m) = -Minv * b.basis.omega.array().square().matrix().asDiagonal();
+      A.bottomRightCorner(m, m) = -Minv * b.basis.damping;
+      return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
+    };
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+    b.highest_frequency = std::max(
+        b.basis.omega.maxCoeff(), spectral_radius(I - b.basis.h * b.basis.h.transpose() / b.basis.J_O));
+    b.highest_frequency_clamped = std::max(b.basis.omega.maxCoeff(), spectral_radius(I));
   }
   return b;
 }

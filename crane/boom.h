@@ -47,6 +47,9 @@ struct BoomModel {
   // radius of the pinned, damped modal boom (>= omega_m; modal), the clamped chain's highest
   // frequency (full; CVODE integrates it), 0 (rigid).
   double highest_frequency = 0.0;
+  // 1/s, the same with the boom's angle prescribed (the A-frame's cylinders): the spectral
+  // radius of the clamped, damped modal boom (modal); as highest_frequency otherwise.
+  double highest_frequency_clamped = 0.0;
 
   // Deformation coordinates of the form: 0 (rigid), m (modal), n (full).
   int DeformationCount() const;

@@ -17,6 +17,14 @@ int ChannelTable::Add(Channel channel) {
   return size() - 1;
 }
 
+void ChannelTable::AddAt(int index, Channel channel) {
+  const std::string name = channel.name;
+  if (Add(std::move(channel)) != index) {
+    throw std::logic_error("ChannelTable: channel '" + name + "' out of order (expected at " +
+                           std::to_string(index) + ")");
+  }
+}
+
 std::optional<int> ChannelTable::Find(std::string_view name) const {
   for (int i = 0; i < size(); ++i) {
     if (channels_[static_cast<size_t>(i)].name == name) return i;

@@ -30,6 +30,9 @@ class ChannelTable {
   // Appends a channel and returns its index. A duplicate or empty name is a programming error of
   // the kind (std::logic_error naming it).
   int Add(Channel channel);
+  // The same for a channel that must land at `index` (a kind's enum of its channels); out of
+  // order is a programming error (std::logic_error naming the channel).
+  void AddAt(int index, Channel channel);
 
   int size() const { return static_cast<int>(channels_.size()); }
   bool empty() const { return channels_.empty(); }

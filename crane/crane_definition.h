@@ -37,6 +37,14 @@ struct DriveProblem {
   optim::DriveParameterisation parameterisation;
   Eigen::VectorXd initial_decision;  // FullSize() nodal values, each channel in its unit
   Criteria criteria;
+  // K > 0: every max/min functional over a window (of the objective and the constraints) is
+  // handed to the optimiser also as its values over K equal parts of the window, smooth terms of
+  // a minimax ("slsqp" constrains each; CriteriaEvaluator::SetParts). 0: none.
+  int parts = 0;
+  // The optimiser that suits this problem, and its evaluation budget per start (the study's
+  // defaults when the user names none; "" / 0: the study's own).
+  std::string method;
+  int max_evaluations = 0;
 };
 
 // Changes a model file makes to the kind's default criteria: [objective] replaces the objective;
@@ -86,6 +94,8 @@ struct FigureSpec {
   std::string title;                  // "Load height and deck height"
   std::vector<std::string> channels;  // output channels
   std::string y_label;                // "y [m]"
+  std::string x_channel{};            // the abscissa: an output channel; empty: time
+  std::string x_label{};              // with x_channel
 };
 
 class CraneDefinition {

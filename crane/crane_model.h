@@ -61,6 +61,10 @@ class System : public rfe::OdeSystem {
   // the mechanical energy is their sum.
   virtual void Energies(double t, Eigen::Ref<const Eigen::VectorXd> x,
                         Eigen::Ref<Eigen::VectorXd> values) = 0;
+  // The state a run starts from (StateSize() entries), after SetDrives: the model's
+  // InitialState() unless the drives set part of it (e.g. initial drive rates that an
+  // optimisation chooses). No allocation.
+  virtual void StartState(Eigen::Ref<Eigen::VectorXd> x) = 0;
   // What leaving the domain means for this model (when Outputs or Derivative returned false),
   // e.g. "the hoist rope was wound up completely (l_u <= 0)".
   virtual std::string DomainMessage() const { return "the state left the model's domain"; }

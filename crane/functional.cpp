@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -101,6 +102,26 @@ std::string FunctionalSpec::ValueUnit(const std::string& unit) const {
   return unit == "-" ? "s" : unit + " s";
 }
 
+void Criteria::AddConstraint(std::string name, FunctionalSpec functional, Bound bound,
+                             double limit, std::string unit, double scale, double margin,
+                             std::string description) {
+  ConstraintSpec k;
+  k.name = std::move(name);
+  k.functional = std::move(functional);
+  k.bound = bound;
+  k.limit = limit;
+  k.unit = std::move(unit);
+  k.scale = scale;
+  k.margin = margin;
+  k.description = std::move(description);
+  constraints.push_back(std::move(k));
+}
+
+void Criteria::AddMetric(std::string name, FunctionalSpec functional, std::string unit,
+                         std::string description) {
+  metrics.push_back({std::move(name), std::move(functional), std::move(unit), std::move(description)});
+}
+
 void Criteria::Validate(const ChannelTable& outputs) const {
   const auto check_functional = [&](const FunctionalSpec& f, const std::string& what) {
     if (f.statistic == Statistic::kCustom) {
@@ -169,11 +190,18 @@ struct CriteriaEvaluator::Accumulator {
   double last_t = 0.0, last_y = 0.0;  // rms/integral: previous sample in the window
   double sum = 0.0;                    // rms: integral of y^2; integral: integral of y
   double first_t = 0.0;
+  // max/min/max_abs with parts (CriteriaEvaluator::SetParts): the value over each part of the
+  // window [parts_begin, parts_begin + parts.size() parts_width].
+  std::vector<double> parts;
+  double parts_begin = 0.0, parts_width = 0.0;
 
   void Reset() {
     value = time = kNaN;
     started = captured = false;
     last_t = last_y = sum = first_t = 0.0;
+    const double none = statistic == Statistic::kMin ? std::numeric_limits<double>::infinity()
+                                                     : -std::numeric_limits<double>::infinity();
+    std::fill(parts.begin(), parts.end(), none);
   }
 
   bool SameAs(const Accumulator& o) const {
@@ -230,6 +258,42 @@ void CriteriaEvaluator::Reset() {
   for (auto& c : custom_) c->Reset();
 }
 
+void CriteriaEvaluator::SetParts(int bins, double t_start, double t_end) {
+  for (Accumulator& a : accumulators_) {
+    a.parts.clear();
+    if (bins <= 0 || (a.statistic != Statistic::kMax && a.statistic != Statistic::kMin &&
+                      a.statistic != Statistic::kMaxAbs)) {
+      continue;
+    }
+    const double begin = std::max(a.window.begin, t_start);
+    const double end = std::min(a.window.end, t_end);
+    if (!(std::isfinite(begin) && std::isfinite(end) && end > begin)) continue;
+    a.parts_begin = begin;
+    a.parts_width = (end - begin) / bins;
+    a.parts.assign(static_cast<size_t>(bins), 0.0);
+    a.Reset();
+  }
+}
+
+int CriteriaEvaluator::PartCount(Reference r) const {
+  if (r.absolute) return 0;
+  return static_cast<int>(accumulators_[static_cast<size_t>(r.accumulator)].parts.size());
+}
+
+void CriteriaEvaluator::PartValues(Reference r, Eigen::Ref<Eigen::VectorXd> out) const {
+  const auto k = static_cast<Eigen::Index>(PartCount(r));
+  if (out.size() != k) throw std::logic_error("CriteriaEvaluator::PartValues: wrong size");
+  const std::vector<double>& parts = accumulators_[static_cast<size_t>(r.accumulator)].parts;
+  for (Eigen::Index i = 0; i < k; ++i) out[i] = parts[static_cast<size_t>(i)];
+  // Parts without a sample (still +-inf): the previous part's value, leading ones the next's.
+  for (Eigen::Index i = 1; i < k; ++i) {
+    if (std::isinf(out[i])) out[i] = out[i - 1];
+  }
+  for (Eigen::Index i = k - 2; i >= 0; --i) {
+    if (std::isinf(out[i])) out[i] = out[i + 1];
+  }
+}
+
 void CriteriaEvaluator::Observe(const Sample& s, OutputProbe* probe) {
   const double t = s.t;
   const double eps = kTimeTolerance * std::max(1.0, std::abs(t));
@@ -257,12 +321,19 @@ void CriteriaEvaluator::Observe(const Sample& s, OutputProbe* probe) {
         if (!a.window.Contains(t, eps)) break;
         double y = s.outputs[a.channel];
         if (a.statistic == Statistic::kMaxAbs) y = std::abs(y);
-        const bool better = a.statistic == Statistic::kMin ? y < a.value : y > a.value;
+        const bool min = a.statistic == Statistic::kMin;
+        const bool better = min ? y < a.value : y > a.value;
         if (!a.started || better) {
           a.value = y;
           a.time = t;
         }
         a.started = true;
+        if (!a.parts.empty()) {
+          const double part = std::floor((t - a.parts_begin) / a.parts_width);
+          const auto last = static_cast<double>(a.parts.size() - 1);
+          double& p = a.parts[static_cast<size_t>(std::clamp(part, 0.0, last))];
+          p = min ? std::min(p, y) : std::max(p, y);
+        }
         break;
       }
       case Statistic::kRms:

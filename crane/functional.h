@@ -139,6 +139,12 @@ struct Criteria {
   std::vector<ConstraintSpec> checks;        // plausibility: a violated check invalidates the run
   double t_end = 0.0;                        // s, end of a simulation unless a run says otherwise
 
+  // Appends a constraint (tolerance 0) / a metric.
+  void AddConstraint(std::string name, FunctionalSpec functional, Bound bound, double limit,
+                     std::string unit, double scale, double margin, std::string description);
+  void AddMetric(std::string name, FunctionalSpec functional, std::string unit,
+                 std::string description);
+
   // Throws std::invalid_argument naming the functional, constraint or metric that refers to a
   // channel `outputs` lacks, or that has a bad value (scale <= 0, negative margin, duplicate name).
   void Validate(const ChannelTable& outputs) const;
@@ -182,6 +188,20 @@ class CriteriaEvaluator {
 
   double Objective() const;
   double ObjectiveTime() const;  // s, where the objective's max/min is reached (NaN if none)
+  // From the next Reset on, every max, min and max_abs functional whose window, clipped to
+  // [t_start, t_end], is finite also keeps its value over each of `bins` equal parts of that
+  // window (0: none). The functional is the max (min) of its parts' values: an optimiser can
+  // treat each part as a smooth term of a minimax ("slsqp", docs/optimisation.md).
+  void SetParts(int bins, double t_start, double t_end);
+  // The number of parts of the objective / of constraint i (0: it has none), and their values
+  // after a run into `out` (of that size). A part without a sample (narrower than a step) takes
+  // its neighbour's value.
+  int ObjectiveParts() const { return PartCount(objective_); }
+  void ObjectivePartValues(Eigen::Ref<Eigen::VectorXd> out) const { PartValues(objective_, out); }
+  int ConstraintParts(int i) const { return PartCount(constraints_[static_cast<size_t>(i)]); }
+  void ConstraintPartValues(int i, Eigen::Ref<Eigen::VectorXd> out) const {
+    PartValues(constraints_[static_cast<size_t>(i)], out);
+  }
   // Into vectors reused across runs (sized on first use).
   void Constraints(std::vector<ConstraintValue>* out) const;
   void Metrics(std::vector<MetricValue>* out) const;
@@ -199,6 +219,8 @@ class CriteriaEvaluator {
   Reference Compile(const FunctionalSpec& spec, const ChannelTable& outputs);
   double ValueOf(Reference r) const;
   double TimeOf(Reference r) const;
+  int PartCount(Reference r) const;
+  void PartValues(Reference r, Eigen::Ref<Eigen::VectorXd> out) const;
   void FillConstraints(const std::vector<ConstraintSpec>& specs,
                        const std::vector<Reference>& references,
                        std::vector<ConstraintValue>* out) const;

@@ -112,6 +112,10 @@ std::string FormatNumber(double value, int significant_digits) {
   return TidyExponent(std::string(buffer.data(), result.ptr));
 }
 
+void RequireParameter(bool ok, const std::string& field, const std::string& rule, double got) {
+  if (!ok) throw std::invalid_argument(field + " must be " + rule + ", got " + FormatNumber(got, 6));
+}
+
 std::string FormatFloatLiteral(double value) {
   std::string s = FormatNumber(value);
   if (s.find_first_of(".ni") != std::string::npos) return s;  // has a point, or nan/inf

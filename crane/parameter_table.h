@@ -99,4 +99,8 @@ std::string FormatNumber(double value);
 std::string FormatNumber(double value, int significant_digits);
 std::string FormatFloatLiteral(double value);
 
+// Throws std::invalid_argument("<field> must be <rule>, got <got>") unless `ok`: the check of a
+// kind's parameters when a model is built from them (a model file's loader names the line).
+void RequireParameter(bool ok, const std::string& field, const std::string& rule, double got);
+
 }  // namespace rfekit::crane

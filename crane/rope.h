@@ -44,7 +44,7 @@ inline LinkState EvaluateLink(const TensionOnlyLink& link, const Eigen::Vector2d
 // and its damping is proportional, b_r = beta_r k_r: S = max(0, k_r (dl + beta_r dl')) when
 // dl = |D - T| + |N - T| - l_u > 0, else 0.
 struct HoistRope {
-  Eigen::Vector2d drum{0.0, 0.0};  // m, rope departure point D of the drum (fixed)
+  Eigen::Vector2d drum{0.0, 0.0};  // m, rope departure point D of a fixed drum
   double EA = 0.0;                 // N, E_r A_r
   double damping_time = 0.0;       // s, beta_r
   double drum_radius = 0.0;        // m, r_b
@@ -60,14 +60,17 @@ struct HoistRopeState {
   double stiffness = 0.0;        // N/m, k_r = EA / l_u
   Eigen::Vector2d force_on_sheave = Eigen::Vector2d::Zero();  // N, S (e_1 + e_2)
   Eigen::Vector2d force_on_load = Eigen::Vector2d::Zero();    // N, -S e_2
+  Eigen::Vector2d force_on_drum = Eigen::Vector2d::Zero();    // N, -S e_1 (on its support)
 };
 
-// Returns false when the rope is (almost) wound up: l_u <= min_unstretched.
-inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& sheave,
+// Returns false when the rope is (almost) wound up: l_u <= min_unstretched. The drum's
+// departure point at `drum` moving with `drum_velocity` (a winch on a vessel's deck).
+inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& drum,
+                              const Eigen::Vector2d& drum_velocity, const Eigen::Vector2d& sheave,
                               const Eigen::Vector2d& sheave_velocity, double alpha,
                               double alpha_dot, const Eigen::Vector2d& load,
                               const Eigen::Vector2d& load_velocity, HoistRopeState* s) {
-  const Eigen::Vector2d d1 = rope.drum - sheave;
+  const Eigen::Vector2d d1 = drum - sheave;
   const Eigen::Vector2d d2 = load - sheave;
   const double l1 = d1.norm();
   const double l2 = d2.norm();
@@ -77,8 +80,8 @@ inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& shea
   if (!(l_u > rope.min_unstretched)) return false;
   const double k_r = rope.EA / l_u;
   const double dl = l1 + l2 - l_u;
-  const double dl_dot = -e1.dot(sheave_velocity) + e2.dot(load_velocity - sheave_velocity) +
-                        rope.drum_radius * alpha_dot;
+  const double dl_dot = -e1.dot(sheave_velocity - drum_velocity) +
+                        e2.dot(load_velocity - sheave_velocity) + rope.drum_radius * alpha_dot;
   const double S = dl > 0.0 ? std::max(0.0, k_r * (dl + rope.damping_time * dl_dot)) : 0.0;
   s->tension = S;
   s->elongation = dl;
@@ -87,7 +90,17 @@ inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& shea
   s->stiffness = k_r;
   s->force_on_sheave = S * (e1 + e2);
   s->force_on_load = -S * e2;
+  s->force_on_drum = -S * e1;
   return true;
+}
+
+// The same with the drum fixed at rope.drum.
+inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& sheave,
+                              const Eigen::Vector2d& sheave_velocity, double alpha,
+                              double alpha_dot, const Eigen::Vector2d& load,
+                              const Eigen::Vector2d& load_velocity, HoistRopeState* s) {
+  return EvaluateHoistRope(rope, rope.drum, Eigen::Vector2d::Zero(), sheave, sheave_velocity,
+                           alpha, alpha_dot, load, load_velocity, s);
 }
 
 }  // namespace rfekit::crane

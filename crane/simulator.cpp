@@ -185,6 +185,10 @@ Simulator::Simulator(const CraneModel& model, const Criteria& criteria)
 
 Simulator::~Simulator() = default;
 
+void Simulator::SetParts(int bins) {
+  criteria_.SetParts(bins, model_->StartTime(), criteria_.criteria().t_end);
+}
+
 SimulationResult Simulator::Run(std::span<const optim::DriveFunction> drives,
                                 const SimulationOptions& options, TrajectorySink* sink) {
   SimulationResult result;
@@ -229,7 +233,7 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
   r.integration = rfe::IntegrationSummary();
 
   system_->SetDrives(drives);
-  x_ = model_->InitialState();
+  system_->StartState(x_);
   observer_->Reset(t0, t_end, output_dt, sink);
 
   rfe::Integrator* integrator = nullptr;
@@ -277,6 +281,14 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
     r.objective_time = criteria_.ObjectiveTime();
     criteria_.Constraints(&r.constraints);
     criteria_.Metrics(&r.metrics);
+    r.objective_parts.resize(criteria_.ObjectiveParts());
+    criteria_.ObjectivePartValues(r.objective_parts);
+    r.constraint_parts.resize(r.constraints.size());
+    for (size_t i = 0; i < r.constraints.size(); ++i) {
+      const int k = criteria_.ConstraintParts(static_cast<int>(i));
+      r.constraint_parts[i].resize(k);
+      criteria_.ConstraintPartValues(static_cast<int>(i), r.constraint_parts[i]);
+    }
     criteria_.Checks(&r.checks);
     const auto all = [](const std::vector<ConstraintValue>& v) {
       return std::all_of(v.begin(), v.end(), [](const ConstraintValue& c) { return c.satisfied; });

@@ -62,6 +62,10 @@ struct SimulationResult {
   std::vector<ConstraintValue> constraints;  // in the criteria's order
   bool feasible = false;                     // ok and every constraint satisfied
   std::vector<MetricValue> metrics;          // in the criteria's order
+  // With Simulator::SetParts: the objective's and each constraint's values over the parts of
+  // their windows (empty: that functional has no parts; CriteriaEvaluator::SetParts).
+  Eigen::VectorXd objective_parts;
+  std::vector<Eigen::VectorXd> constraint_parts;  // in the criteria's order
   std::vector<ConstraintValue> checks;       // plausibility checks (a rope never pushes, ...)
   bool valid = false;                        // ok and every check satisfied
 
@@ -100,6 +104,12 @@ class Simulator {
   // The same, reusing `result` (its vectors keep their capacity).
   void Run(std::span<const optim::DriveFunction> drives, const SimulationOptions& options,
            TrajectorySink* sink, SimulationResult* result);
+
+  // From the next run on, also report the values of the max/min functionals of the objective
+  // and the constraints over `bins` equal parts of their windows (CriteriaEvaluator::SetParts,
+  // the run from the model's StartTime() to the criteria's t_end).
+  void SetParts(int bins);
+  const CriteriaEvaluator& criteria_evaluator() const { return criteria_; }
 
   const CraneModel& Model() const { return *model_; }
   const Criteria& criteria() const { return criteria_.criteria(); }

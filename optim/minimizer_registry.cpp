@@ -5,6 +5,7 @@
 
 #include "optim/hooke_jeeves.h"
 #include "optim/nlopt_minimizer.h"
+#include "optim/slsqp_minimizer.h"
 
 namespace rfekit::optim {
 namespace {
@@ -33,6 +34,7 @@ bool MinimizerOptions::IsValid(std::string* error) const {
 std::vector<std::string> MinimizerNames() {
   std::vector<std::string> names{"hooke-jeeves"};
   for (NloptAlgorithm a : kNloptAlgorithms) names.emplace_back(NloptAlgorithmName(a));
+  names.emplace_back("slsqp");
   return names;
 }
 
@@ -47,6 +49,13 @@ std::unique_ptr<Minimizer> MakeMinimizer(const std::string& method, const Minimi
     hj.threads = options.threads;
     hj.record_history = options.record_history;
     return std::make_unique<HookeJeeves>(hj);
+  }
+  if (method == "slsqp") {
+    SlsqpOptions sq;
+    sq.max_evaluations = options.max_evaluations;
+    sq.threads = options.threads;
+    sq.record_history = options.record_history;
+    return std::make_unique<SlsqpMinimizer>(sq);
   }
   for (NloptAlgorithm a : kNloptAlgorithms) {
     if (method != NloptAlgorithmName(a)) continue;

@@ -1,6 +1,6 @@
 #pragma once
 // Optimisers by name: "hooke-jeeves", "cobyla", "auglag-bobyqa", "auglag-sbplx", "sbplx",
-// "nelder-mead", "bobyqa".
+// "nelder-mead", "bobyqa", "slsqp".
 
 #include <memory>
 #include <string>
@@ -15,7 +15,7 @@ struct MinimizerOptions {
   int max_evaluations = 1000;          // evaluation budget; >= 1
   double initial_step_fraction = 0.1;  // initial step as a fraction of Variable::StepRange(); (0, 1]
   double step_tolerance = 1e-3;        // stop at max step / initial step < this; (0, 1)
-  int threads = 1;                     // Hooke-Jeeves speculative parallel poll; others ignore it; >= 1
+  int threads = 1;                     // Hooke-Jeeves' parallel poll, SLSQP's parallel differences; >= 1
   bool record_history = true;          // keep per-iteration records
 
   bool IsValid(std::string* error) const;

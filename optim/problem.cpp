@@ -66,7 +66,25 @@ bool Problem::IsValid(std::string* error) const {
       ok = false;
     }
   }
+  if (ok && objective_terms < 0) {
+    msg << "Problem: objective_terms = " << objective_terms << ", must be >= 0";
+    ok = false;
+  }
   for (std::size_t i = 0; ok && i < inequalities.size(); ++i) ok = CheckConstraint(inequalities[i], "inequality", i, &msg);
+  for (std::size_t i = 0; ok && i < inequalities.size(); ++i) {
+    if (inequalities[i].terms < 0) {
+      msg << "Problem: inequality " << i << " '" << inequalities[i].name << "': terms = "
+          << inequalities[i].terms << ", must be >= 0";
+      ok = false;
+    }
+  }
+  for (std::size_t j = 0; ok && j < equalities.size(); ++j) {
+    if (equalities[j].terms != 0) {
+      msg << "Problem: equality " << j << " '" << equalities[j].name << "': terms = "
+          << equalities[j].terms << ", must be 0 (terms are for inequalities)";
+      ok = false;
+    }
+  }
   for (std::size_t i = 0; ok && i < equalities.size(); ++i) ok = CheckConstraint(equalities[i], "equality", i, &msg);
   if (ok && !make_evaluator) {
     msg << "Problem: no evaluator factory set (set make_evaluator, or call SetObjective)";
@@ -103,7 +121,15 @@ Evaluation Problem::MakeEvaluation() const {
   Evaluation e;
   e.inequality = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(inequalities.size()));
   e.equality = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(equalities.size()));
+  e.terms = Eigen::VectorXd::Zero(objective_terms);
+  e.inequality_terms = Eigen::VectorXd::Zero(InequalityTermCount());
   return e;
+}
+
+int Problem::InequalityTermCount() const {
+  int k = 0;
+  for (const Constraint& c : inequalities) k += c.terms;
+  return k;
 }
 
 Eigen::VectorXd Problem::Project(const Eigen::VectorXd& x) const {
@@ -171,12 +197,17 @@ bool EvaluateObjective(const Problem& problem, Evaluator& evaluator, const Eigen
   const auto n_h = static_cast<Eigen::Index>(problem.equalities.size());
   if (out->inequality.size() != n_g) out->inequality.resize(n_g);
   if (out->equality.size() != n_h) out->equality.resize(n_h);
+  if (out->terms.size() != problem.objective_terms) out->terms.resize(problem.objective_terms);
+  const int n_t = problem.InequalityTermCount();
+  if (out->inequality_terms.size() != n_t) out->inequality_terms.resize(n_t);
   const EvaluationStatus status = evaluator.Evaluate(x, out);
-  if (out->inequality.size() != n_g || out->equality.size() != n_h) {
-    throw std::logic_error("Evaluator::Evaluate resized the constraint vectors of its Evaluation");
+  if (out->inequality.size() != n_g || out->equality.size() != n_h ||
+      out->terms.size() != problem.objective_terms || out->inequality_terms.size() != n_t) {
+    throw std::logic_error("Evaluator::Evaluate resized the constraint or term vectors of its Evaluation");
   }
   const bool ok = status == EvaluationStatus::kSuccess && std::isfinite(out->value) &&
-                  out->inequality.allFinite() && out->equality.allFinite();
+                  out->inequality.allFinite() && out->equality.allFinite() &&
+                  out->terms.allFinite() && out->inequality_terms.allFinite();
   if (!ok) out->value = std::numeric_limits<double>::infinity();
   return ok;
 }

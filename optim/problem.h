@@ -29,6 +29,10 @@ struct Constraint {
   double tolerance = 0.0;  // [unit of g or h], >= 0: feasible if g <= tolerance, resp. |h| <= tolerance;
                            // the equality penalty uses max(0, |h| - tolerance)
   double weight = 100.0;   // w >= 0: exterior-penalty weight (docs/optimisation.md)
+  // Inequalities only: K >= 0. K > 0: g is the largest of K terms g_k that the evaluator reports
+  // in Evaluation::inequality_terms (e.g. a bound on a value over each of K time bins); "slsqp"
+  // constrains each g_k <= tolerance, smooth where their max is not.
+  int terms = 0;
 };
 
 // What an objective evaluation reports.
@@ -43,6 +47,12 @@ struct Evaluation {
   double value = std::numeric_limits<double>::infinity();  // Omega(x)
   Eigen::VectorXd inequality;                             // g_i(x), i = 0..n_g-1
   Eigen::VectorXd equality;                               // h_j(x), j = 0..n_h-1
+  // c_k(x), k = 0..K-1, when the problem declares K = Problem::objective_terms > 0: a minimax
+  // objective, value = max_k c_k (e.g. a distance's largest value in each of K time bins).
+  Eigen::VectorXd terms;
+  // The terms g_k of the inequalities with Constraint::terms > 0, stacked in constraint order
+  // (Problem::InequalityTermCount() values).
+  Eigen::VectorXd inequality_terms;
 };
 
 // One worker's evaluation state (Pinocchio's Data to the Problem's Model): it may keep mutable
@@ -76,6 +86,9 @@ struct Problem {
   std::vector<Variable> variables;
   std::vector<Constraint> inequalities;  // g_i(x) <= 0
   std::vector<Constraint> equalities;    // h_j(x) = 0
+  // K >= 0: Omega is the largest of K terms the evaluator reports in Evaluation::terms (a
+  // minimax; "slsqp" minimises it in epigraph form). 0: a plain objective.
+  int objective_terms = 0;
   // Makes the evaluators of the optimisers' workers (one per worker, see EvaluatorPool). The
   // problem itself is constant: all mutable evaluation state lives in the evaluators.
   EvaluatorFactory make_evaluator;
@@ -85,6 +98,7 @@ struct Problem {
   void SetObjective(ObjectiveFunction function);
 
   int NumVariables() const { return static_cast<int>(variables.size()); }
+  int InequalityTermCount() const;  // the sum of the inequalities' Constraint::terms
   // False (and a message naming the variable/constraint, its value and the rule) when unusable.
   bool IsValid(std::string* error) const;
   void Validate() const;  // throws std::invalid_argument with the IsValid message

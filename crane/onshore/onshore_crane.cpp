@@ -69,8 +69,7 @@ const ChannelTable& OutputChannels() {
     ChannelTable t;
     const auto add = [&](int index, const char* name, const char* unit, const char* description,
                          bool in_trajectory = false) {
-      const int i = t.Add({name, unit, description, in_trajectory});
-      if (i != index) throw std::logic_error("onshore OutputChannels: table out of order");
+      t.AddAt(index, {name, unit, description, in_trajectory});
     };
     add(kPhi, "phi", "rad", "luffing angle (boom frame at the foot, from the horizontal)", true);
     add(kPhiDot, "phi_dot", "rad/s", "luffing rate");
@@ -229,19 +228,7 @@ Criteria OnshoreCrane::DefaultCriteria(std::string_view variant) const {
   c.objective_unit = "-";
   c.objective_description =
       "dynamic overload factor of the hoist rope: max of dl / dl_stat over the lift (eq. 17)";
-  const auto add = [&](std::string name, FunctionalSpec f, Bound bound, double limit,
-                       std::string unit, double scale, double margin, std::string description) {
-    ConstraintSpec k;
-    k.name = std::move(name);
-    k.functional = std::move(f);
-    k.bound = bound;
-    k.limit = limit;
-    k.unit = std::move(unit);
-    k.scale = scale;
-    k.margin = margin;
-    k.description = std::move(description);
-    c.constraints.push_back(std::move(k));
-  };
+  const auto add = [&c](auto&&... args) { c.AddConstraint(std::forward<decltype(args)>(args)...); };
   add("final_height", FunctionalSpec::ValueAt("y_N", lift.t_B), Bound::kLower, lift.y_min, "m",
       0.1, 0.02, "load height at t_B at least y_min (eq. 18)");
   // In the acceleration variant (19) holds exactly by the elimination: no margin.
@@ -263,10 +250,7 @@ Criteria OnshoreCrane::DefaultCriteria(std::string_view variant) const {
         Bound::kUpper, 0.0, "N", 1.0, 0.0, "the load does not land on the deck again");
   }
 
-  const auto metric = [&](std::string name, FunctionalSpec f, std::string unit,
-                          std::string description) {
-    c.metrics.push_back({std::move(name), std::move(f), std::move(unit), std::move(description)});
-  };
+  const auto metric = [&c](auto&&... args) { c.AddMetric(std::forward<decltype(args)>(args)...); };
   metric("lift_off_time",
          FunctionalSpec::Custom("time of the first lift-off from the deck",
                                 [](const ChannelTable&) { return std::make_unique<LiftOffTime>(); }),

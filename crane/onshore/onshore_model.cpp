@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "crane/parameter_table.h"
 #include "crane/static_solve.h"
 
 namespace rfekit::crane::onshore {
@@ -21,9 +22,7 @@ std::string Num(double v) {
   return os.str();
 }
 
-void Require(bool ok, const std::string& field, const std::string& rule, double got) {
-  if (!ok) throw std::invalid_argument(field + " must be " + rule + ", got " + Num(got));
-}
+constexpr auto Require = RequireParameter;
 
 void ValidateParams(const OnshoreCraneParams& p, bool torque_variant) {
   const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };

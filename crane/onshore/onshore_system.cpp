@@ -28,6 +28,7 @@ class OnshoreSystem final : public System {
   std::string DomainMessage() const override {
     return "the hoist rope was wound up completely (l_u <= 0)";
   }
+  void StartState(Eigen::Ref<VectorXd> x) override { x = model_->InitialState(); }
   void SetDrives(std::span<const optim::DriveFunction> drives) override {
     drives_ = drives;
     cursor_ = 0;

@@ -175,7 +175,7 @@ TEST(NloptMinimizer, ObjectiveExceptionsPropagate) {
 
 TEST(MinimizerRegistry, KnowsEveryMethodAndListsThemOnError) {
   EXPECT_THAT(MinimizerNames(), ::testing::ElementsAre("hooke-jeeves", "cobyla", "auglag-bobyqa", "auglag-sbplx",
-                                                       "sbplx", "nelder-mead", "bobyqa"));
+                                                       "sbplx", "nelder-mead", "bobyqa", "slsqp"));
   for (const std::string& name : MinimizerNames()) {
     const auto m = MakeMinimizer(name);
     EXPECT_EQ(m->Method(), name);

@@ -81,7 +81,7 @@ TEST(Problem, EvaluatorsThatResizeTheirOutputAreRejected) {
   EvaluatorPool pool(p, 1);
   Evaluation e = p.MakeEvaluation();
   EXPECT_THAT([&] { EvaluateObjective(p, pool[0], Eigen::VectorXd::Zero(1), &e); },
-              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("resized the constraint vectors")));
+              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("resized the constraint or term vectors")));
 }
 
 // Counts the evaluators it made and gives each its serial number as the value.

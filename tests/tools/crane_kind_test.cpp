@@ -123,6 +123,7 @@ class CartSystem final : public crane::System {
   explicit CartSystem(const CartModel& m) : m_(&m) {}
   int StateSize() const override { return m_->StateSize(); }
   void SetDrives(std::span<const optim::DriveFunction> drives) override { drives_ = drives; }
+  void StartState(Eigen::Ref<VectorXd> x) override { x = m_->InitialState(); }
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
     return Evaluate(t, x, xdot.data(), nullptr);
   }

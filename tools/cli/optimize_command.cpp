@@ -23,11 +23,15 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
                           "the kind's first)", "")
       .Text("boom", "reduced model to optimise on: rigid or modal", "modal")
       .Integer("modes", "modal coordinates m (0 = rigid boom)", 3)
-      .Text("method", "optimiser: " + methods, "cobyla")
+      .Text("method", "optimiser: " + methods +
+                          " (default: the crane kind's suggestion: cobyla for the onshore crane, "
+                          "slsqp for the A-frame)")
       .Integer("starts", "multi-start runs K (start 1 = the model's drive)", 1)
       .Unsigned("seed", "seed of the multi-start points", 1)
       .Integer("threads", "worker threads (results do not depend on it)", DefaultThreads())
-      .Integer("max-evaluations", "evaluation budget per start", 600)
+      .Integer("max-evaluations",
+               "evaluation budget per start (default: the crane kind's suggestion: 600 for the "
+               "onshore crane, 1500 for the A-frame)")
       .Real("initial-step", "-", "initial step of the search as a fraction of each variable's range", 0.1)
       .Real("penalty-weight", "-", "weight w of the exterior quadratic penalty (docs/optimisation.md)", 100.0)
       .Integer("elements", "sdes of the RFE boom of every model (the full one verifies)")
@@ -48,17 +52,20 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   study.boom = form.form;
   study.modes = form.modes;
   study.full_elements = form.elements;
-  study.method = parsed.Choice("method", optim::MinimizerNames());
+  if (parsed.Has("method")) study.method = parsed.Choice("method", optim::MinimizerNames());
   study.starts = parsed.Integer("starts", 1, 10000);
   study.seed = parsed.Unsigned("seed");
   study.threads = parsed.Integer("threads", 1, 1024);
-  study.max_evaluations = parsed.Integer("max-evaluations", 1, 100000000);
+  if (parsed.Has("max-evaluations")) {
+    study.max_evaluations = parsed.Integer("max-evaluations", 1, 100000000);
+  }
   study.initial_step = parsed.Real("initial-step", 1e-9, 1.0);
   study.problem.penalty_weight = parsed.Real("penalty-weight", 1e-6, 1e12);
   study.optimise_rigid_too = !parsed.Flag("no-rigid");
   std::string error;
   if (!study.IsValid(&error)) throw UsageError(error);
   study::Study problem{file.crane.get(), std::nullopt};
+  study = study::ResolveStudyOptions(problem, study);
   std::string start_drive = "initial drive of the model";
   if (parsed.Has("drive")) {
     start_drive = parsed.Text("drive");

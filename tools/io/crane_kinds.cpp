@@ -3,6 +3,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "crane/aframe/aframe_crane.h"
 #include "crane/onshore/onshore_crane.h"
 
 namespace rfekit::io {
@@ -18,6 +19,8 @@ std::vector<CraneKindEntry>& Registry() {
   static std::vector<CraneKindEntry> kinds = {
       {"onshore", "boom crane on the quay lifting a load off a heaving ship deck (part I)",
        crane::onshore::OnshoreTables(), crane::onshore::LoadOnshoreCrane},
+      {"aframe", "A-frame on a heaving, pitching vessel holding its load still (part II)",
+       crane::aframe::AFrameTables(), crane::aframe::LoadAFrameCrane},
   };
   return kinds;
 }

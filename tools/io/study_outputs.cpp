@@ -79,13 +79,13 @@ nlohmann::json DrivesJson(const optim::DriveParameterisation& p,
   return list;
 }
 
-// A series of one channel of a run's trajectory.
+// A series of one channel of a run's trajectory, against time (x_channel < 0) or another channel.
 PlotSeries SeriesOf(const study::StudyRun& run, int channel, const std::string& title,
-                    const std::string& style) {
+                    const std::string& style, int x_channel = -1) {
   PlotSeries s;
   s.title = title;
   s.style = style;
-  s.x = run.trajectory.times();
+  s.x = x_channel < 0 ? run.trajectory.times() : run.trajectory.Column(x_channel);
   s.y = run.trajectory.Column(channel);
   return s;
 }
@@ -316,21 +316,23 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   for (const crane::FigureSpec& f : specs) {
     PlotSpec spec;
     spec.title = f.title;
-    spec.x_label = "t [s]";
+    spec.x_label = f.x_channel.empty() ? "t [s]" : f.x_label;
     spec.y_label = f.y_label;
+    const int abscissa = f.x_channel.empty() ? -1 : outputs.Index(f.x_channel);
     const int first = outputs.Index(f.channels.front());
     for (const study::StudyRun* run : runs) {
       if (run->name.empty() || run->trajectory.empty()) continue;
-      spec.series.push_back(SeriesOf(*run, first, label(*run), style(*run)));
+      spec.series.push_back(SeriesOf(*run, first, label(*run), style(*run), abscissa));
     }
     for (size_t c = 1; c < f.channels.size(); ++c) {
       if (m.optimal.trajectory.empty()) break;
       const int ch = outputs.Index(f.channels[c]);
       spec.series.push_back(
           SeriesOf(m.optimal, ch, f.channels[c] + " (" + outputs[ch].description + ")",
-                   "lines lw 1 lc rgb 'gray'"));
+                   "lines lw 1 lc rgb 'gray'", abscissa));
     }
     for (const crane::ConstraintSpec& c : criteria.constraints) {
+      if (abscissa >= 0) break;  // limit lines are drawn against time
       if (c.functional.statistic != crane::Statistic::kCustom &&
           c.functional.channel == f.channels.front() && c.functional.statistic != crane::Statistic::kAbsValueAt &&
           c.functional.statistic != crane::Statistic::kMaxAbs) {

@@ -14,7 +14,14 @@ class CraneProblem::Evaluator final : public optim::Evaluator {
         simulator_(*problem.model_, problem.drive_.criteria),
         workspace_(problem.drive_.parameterisation.MakeWorkspace()),
         drives_(static_cast<size_t>(problem.drive_.parameterisation.ChannelCount())),
-        decision_(problem.drive_.parameterisation.FullSize()) {}
+        decision_(problem.drive_.parameterisation.FullSize()) {
+    Eigen::Index start = 0;
+    for (const optim::Constraint& g : problem.problem_.inequalities) {
+      term_start_.push_back(start);
+      start += g.terms;
+    }
+    simulator_.SetParts(problem.drive_.parts);
+  }
 
   optim::EvaluationStatus Evaluate(const Eigen::VectorXd& x, optim::Evaluation* out) override {
     const optim::DriveParameterisation& p = problem_->drive_.parameterisation;
@@ -23,11 +30,20 @@ class CraneProblem::Evaluator final : public optim::Evaluator {
     simulator_.Run(drives_, problem_->options_.simulation, nullptr, &result_);
     if (!result_.ok || !result_.valid) return optim::EvaluationStatus::kFailure;
     out->value = result_.objective;
+    if (out->terms.size() > 0) out->terms = result_.objective_parts;
     const auto& specs = problem_->drive_.criteria.constraints;
     for (size_t i = 0; i < result_.constraints.size(); ++i) {
       const crane::ConstraintValue& c = result_.constraints[i];
       const double g = c.upper ? c.value - c.limit : c.limit - c.value;
       out->inequality[static_cast<Eigen::Index>(i)] = g + specs[i].margin;
+      // The parts' terms: the same g over each part of the window.
+      const Eigen::VectorXd& parts = result_.constraint_parts[i];
+      auto terms = out->inequality_terms.segment(term_start_[i], parts.size());
+      if (c.upper) {
+        terms = (parts.array() - c.limit + specs[i].margin).matrix();
+      } else {
+        terms = (c.limit - parts.array() + specs[i].margin).matrix();
+      }
     }
     const auto n = static_cast<Eigen::Index>(result_.constraints.size());
     p.EliminatedBoundValues(decision_, out->inequality.segment(n, 2 * p.ConditionCount()));
@@ -41,6 +57,7 @@ class CraneProblem::Evaluator final : public optim::Evaluator {
   std::vector<optim::DriveFunction> drives_;
   Eigen::VectorXd decision_;
   crane::SimulationResult result_;
+  std::vector<Eigen::Index> term_start_;  // of each inequality in Evaluation::inequality_terms
 };
 
 CraneProblem::CraneProblem(const crane::CraneModel& model, crane::DriveProblem drive_problem,
@@ -70,12 +87,17 @@ CraneProblem::CraneProblem(const crane::CraneModel& model, crane::DriveProblem d
   }
   drive_.criteria.Validate(model.Outputs());
   problem_.variables = p.FreeVariables();
+  // The max/min functionals' parts (DriveProblem::parts): how many each one has.
+  crane::CriteriaEvaluator parts(drive_.criteria, model.Outputs());
+  parts.SetParts(drive_.parts, model.StartTime(), drive_.criteria.t_end);
+  problem_.objective_terms = parts.ObjectiveParts();
   for (const crane::ConstraintSpec& c : drive_.criteria.constraints) {
     optim::Constraint g;
     g.name = c.name;
     g.scale = c.scale;
     g.tolerance = c.tolerance;
     g.weight = options.penalty_weight;
+    g.terms = parts.ConstraintParts(static_cast<int>(problem_.inequalities.size()));
     problem_.inequalities.push_back(g);
   }
   for (optim::Constraint& g :

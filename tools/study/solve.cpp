@@ -79,8 +79,9 @@ bool StudyOptions::IsValid(std::string* error) const {
     e = "starts must be >= 1, got " + std::to_string(starts);
   } else if (threads < 1) {
     e = "threads must be >= 1, got " + std::to_string(threads);
-  } else if (max_evaluations < 1) {
-    e = "max_evaluations must be >= 1, got " + std::to_string(max_evaluations);
+  } else if (max_evaluations < 0) {
+    e = "max_evaluations must be >= 1 (0: the crane's suggestion), got " +
+        std::to_string(max_evaluations);
   } else if (!(step_tolerance > 0.0 && step_tolerance < 1.0)) {
     e = "step_tolerance must be in (0, 1), got " + std::to_string(step_tolerance);
   } else if (!(initial_step > 0.0 && initial_step <= 1.0)) {
@@ -91,7 +92,7 @@ bool StudyOptions::IsValid(std::string* error) const {
     e = "penalty_weight must be > 0, got " + std::to_string(problem.penalty_weight);
   } else {
     const auto names = optim::MinimizerNames();
-    bool known = false;
+    bool known = method.empty();  // the crane's suggestion
     for (const auto& n : names) known = known || n == method;
     if (!known) {
       e = "method '" + method + "' is not known; valid methods:";
@@ -122,20 +123,46 @@ StudyRun SimulateDrives(const crane::CraneModel& model, const crane::Criteria& c
   return run;
 }
 
-CaseResult RunCase(const Study& study, const StudyOptions& options, bool record) {
+namespace {
+
+crane::ModelOptions ReducedModelOptions(const StudyOptions& options, const std::string& variant) {
+  crane::ModelOptions o;
+  o.form = options.boom;
+  o.modes = options.boom == crane::BoomForm::kModal ? options.modes : 0;
+  o.variant = variant;
+  o.elements = options.full_elements;
+  return o;
+}
+
+}  // namespace
+
+StudyOptions ResolveStudyOptions(const Study& study, const StudyOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   if (study.crane == nullptr) throw std::invalid_argument("Study: no crane definition");
+  StudyOptions r = options;
+  if (r.method.empty() || r.max_evaluations == 0) {
+    const crane::CraneDefinition& definition = *study.crane;
+    const std::unique_ptr<crane::CraneModel> model =
+        definition.Build(ReducedModelOptions(options, definition.ResolveVariant(options.variant)));
+    const crane::DriveProblem problem = definition.Problem(*model);
+    if (r.method.empty()) r.method = problem.method.empty() ? "cobyla" : problem.method;
+    if (r.max_evaluations == 0) {
+      r.max_evaluations = problem.max_evaluations > 0 ? problem.max_evaluations : 600;
+    }
+    if (!r.IsValid(&error)) throw std::invalid_argument("the crane's suggestion: " + error);
+  }
+  return r;
+}
+
+CaseResult RunCase(const Study& study, const StudyOptions& requested, bool record) {
+  const StudyOptions options = ResolveStudyOptions(study, requested);
   const crane::CraneDefinition& definition = *study.crane;
   const auto case_start = std::chrono::steady_clock::now();
   CaseResult r;
   r.variant = definition.ResolveVariant(options.variant);
 
-  crane::ModelOptions reduced_options;
-  reduced_options.form = options.boom;
-  reduced_options.modes = options.boom == crane::BoomForm::kModal ? options.modes : 0;
-  reduced_options.variant = r.variant;
-  reduced_options.elements = options.full_elements;
+  const crane::ModelOptions reduced_options = ReducedModelOptions(options, r.variant);
   const std::unique_ptr<crane::CraneModel> reduced = definition.Build(reduced_options);
   crane::DriveProblem drive_problem = definition.Problem(*reduced);
   if (study.start) {
@@ -206,10 +233,8 @@ CaseResult RunCase(const Study& study, const StudyOptions& options, bool record)
   return r;
 }
 
-void Solve(const StudyOptions& options, const Study& study, StudySummary* summary) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  if (study.crane == nullptr) throw std::invalid_argument("Study: no crane definition");
+void Solve(const StudyOptions& requested, const Study& study, StudySummary* summary) {
+  const StudyOptions options = ResolveStudyOptions(study, requested);
   const auto start = std::chrono::steady_clock::now();
   StudySummary& s = *summary;
   s = StudySummary();

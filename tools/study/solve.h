@@ -32,13 +32,15 @@ struct StudyOptions {
   std::string variant;                             // drive variant; "" = the kind's default
   crane::BoomForm boom = crane::BoomForm::kModal;  // the reduced model: kRigid or kModal
   int modes = 3;                 // m for kModal, >= 1
-  // optim::MinimizerNames(); COBYLA is the default: on the onshore study and its variants it
-  // reaches lower feasible objectives than Hooke-Jeeves in fewer evaluations (docs/optimisation.md).
-  std::string method = "cobyla";
+  // optim::MinimizerNames(); "" = the crane's suggestion (crane::DriveProblem::method), else
+  // COBYLA: on the onshore study and its variants it reaches lower feasible objectives than
+  // Hooke-Jeeves in fewer evaluations; the A-frame's minimax suggests SLSQP
+  // (docs/optimisation.md).
+  std::string method;
   int starts = 1;                // multi-start runs, >= 1 (start 0 is the initial drive)
   std::uint64_t seed = 1;        // of the multi-start points
   int threads = 1;               // worker threads, >= 1 (results do not depend on it)
-  int max_evaluations = 600;     // per start, >= 1
+  int max_evaluations = 0;       // per start, >= 1; 0 = the crane's suggestion, else 600
   double step_tolerance = 1e-3;  // relative step at which a pattern search stops, (0, 1)
   double initial_step = 0.1;     // initial step as a fraction of each variable's range, (0, 1]
   int full_elements = 0;         // sdes of the RFE boom of every form; 0 = the model file's
@@ -87,7 +89,12 @@ struct CaseResult {
   double optimise_seconds = 0.0, verify_seconds = 0.0, wall_seconds = 0.0;
 };
 
-// Runs one case. Throws std::invalid_argument for invalid options or a start drive of the wrong
+// `options` with the crane's suggestions filled in where it leaves them open: the method ("")
+// and the evaluation budget (0) from the reduced model's crane::DriveProblem, else cobyla and
+// 600. Throws std::invalid_argument as RunCase.
+StudyOptions ResolveStudyOptions(const Study& study, const StudyOptions& options);
+
+// Runs one case (with ResolveStudyOptions). Throws std::invalid_argument for invalid options or a start drive of the wrong
 // size; a failure (a model that cannot be built, a start drive that diverges, an optimisation
 // with no simulable candidate, a replay that diverges) is reported in the result. Trajectories
 // are recorded only when `record_trajectories`.
@@ -96,7 +103,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& options, bool record_
 struct StudySummary {
   bool ok = false;
   std::string message = "Solve was not called";
-  StudyOptions options;
+  StudyOptions options;  // resolved (ResolveStudyOptions)
   std::string kind, variant;
   crane::ChannelTable drive_channels;  // of the variant
   CaseResult main;            // the reduced model's optimisation and the verification

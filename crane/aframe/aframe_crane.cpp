@@ -1,0 +1,133 @@
+// The A-frame crane's channels, forms and drive problem (docs/aframe-crane.md).
+#include "crane/aframe/aframe_crane.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "optim/constant_layout.h"
+#include "optim/uniform_layout.h"
+
+namespace rfekit::crane::aframe {
+
+ChannelTable AFrameCrane::Drives(std::string_view variant) const {
+  (void)ResolveVariant(variant);
+  return DriveChannels(params_.motion.free_initial_rates);
+}
+
+std::vector<NamedTime> AFrameCrane::Times() const {
+  return {{"T", params_.motion.duration, "end of the window in which the load is held still"}};
+}
+
+std::unique_ptr<CraneModel> AFrameCrane::Build(const ModelOptions& options) const {
+  ModelOptions o = options;
+  o.variant = ResolveVariant(options.variant);
+  return std::make_unique<AFrameModel>(params_, o);
+}
+
+Criteria AFrameCrane::DefaultCriteria(std::string_view variant) const {
+  (void)ResolveVariant(variant);
+  const AFrameParams& p = params_;
+  const double T = p.motion.duration;
+  const TimeWindow window = TimeWindow::Closed(0.0, T);
+  const double weight = p.load.mass * p.gravity;              // N
+  const double m_st = weight * p.winch.radius;                // N m
+  Criteria c;
+  c.objective_name = "Omega";
+  c.objective = FunctionalSpec::MaxOver("displacement", window);
+  c.objective_unit = std::string("m");
+  c.objective_description =
+      "the load's largest distance from where it started, max over [0, T] of |r_N(t) - r_N(0)|";
+  const auto add = [&c](auto&&... args) { c.AddConstraint(std::forward<decltype(args)>(args)...); };
+  // The A-frame's angle and rate are the drive's own (the same on every form): no margin. The
+  // rope tension differs between the forms by the A-frame's flexibility: a margin of 2 % of the
+  // load's weight keeps the reduced optimum feasible on the full model.
+  add("max_angle", FunctionalSpec::MaxOver("gamma", window), Bound::kUpper, p.frame.max_angle,
+      "rad", 1.0 * kDegree, 0.0, "A-frame angle at most gamma_max");
+  add("min_angle", FunctionalSpec::MinOver("gamma", window), Bound::kLower, p.frame.min_angle,
+      "rad", 1.0 * kDegree, 0.0, "A-frame angle at least gamma_min");
+  add("angle_rate", FunctionalSpec::MaxAbsOver("gamma_dot", window), Bound::kUpper,
+      p.frame.max_rate, "rad/s", 0.05 * p.frame.max_rate, 0.0, "|gamma'| within its limit");
+  add("rope_speed", FunctionalSpec::MaxAbsOver("rope_speed", window), Bound::kUpper,
+      p.winch.max_rope_speed, "m/s", 0.05 * p.winch.max_rope_speed, 0.0,
+      "rope speed at the drum |r_b alpha'| within its limit");
+  add("min_rope_force", FunctionalSpec::MinOver("rope_force", window), Bound::kLower,
+      p.rope.min_tension * weight, "N", 0.05 * weight, 0.02 * weight,
+      "the rope never goes slack: tension at least S_min");
+  add("max_torque", FunctionalSpec::MaxOver("torque", window), Bound::kUpper,
+      p.winch.max_torque * m_st, "N m", 0.05 * m_st, 0.01 * m_st, "drum torque at most its limit");
+  add("min_torque", FunctionalSpec::MinOver("torque", window), Bound::kLower,
+      p.winch.min_torque * m_st, "N m", 0.05 * m_st, 0.01 * m_st,
+      "drum torque at least its limit");
+  const auto metric = [&c](auto&&... args) { c.AddMetric(std::forward<decltype(args)>(args)...); };
+  metric("rms_displacement", FunctionalSpec::RmsOver("displacement", window), "m",
+         "RMS of the load's distance from where it started over [0, T]");
+  metric("max_dx", FunctionalSpec::MaxAbsOver("dx_N", window), "m", "largest horizontal displacement");
+  metric("max_dz", FunctionalSpec::MaxAbsOver("dz_N", window), "m", "largest vertical displacement");
+  metric("min_rope_force", FunctionalSpec::MinOver("rope_force", window), "N", "smallest rope tension");
+  metric("max_rope_force", FunctionalSpec::MaxOver("rope_force", window), "N", "largest rope tension");
+  metric("max_frame_moment", FunctionalSpec::MaxAbsOver("frame_moment", window), "N m",
+         "largest moment of the cylinders about the hinge");
+  ConstraintSpec pushed;
+  pushed.name = "rope_never_pushed";
+  pushed.functional = FunctionalSpec::MinOver("rope_force");
+  pushed.bound = Bound::kLower;
+  pushed.limit = 0.0;
+  pushed.unit = std::string("N");
+  pushed.description = std::string("rope tension never negative");
+  c.checks.push_back(std::move(pushed));
+  c.t_end = T;
+  return c;
+}
+
+DriveProblem AFrameCrane::DefaultProblem(const CraneModel& model) const {
+  const AFrameParams& p = params_;
+  DriveProblem problem;
+  optim::DriveParameterisation& pp = problem.parameterisation;
+  const ChannelTable& drives = model.Drives();
+  for (int k = 0; k < 2; ++k) {
+    optim::UniformLayout layout;
+    layout.t_start = 0.0;
+    layout.t_end = p.motion.duration;
+    layout.intervals = k == 0 ? p.motion.gamma_intervals : p.motion.alpha_intervals;
+    layout.interpolation = p.motion.interpolation;
+    const double bound = k == 0 ? p.motion.max_gamma_acceleration : p.motion.max_alpha_acceleration;
+    pp.AddChannel({drives[k].name, drives[k].unit, std::make_shared<optim::UniformLayout>(layout),
+                   -bound, bound});
+  }
+  if (p.motion.free_initial_rates) {
+    optim::ConstantLayout rate;
+    rate.t_start = 0.0;
+    rate.t_end = p.motion.duration;
+    const auto layout = std::make_shared<optim::ConstantLayout>(rate);
+    pp.AddChannel({drives[2].name, drives[2].unit, layout, -p.frame.max_rate, p.frame.max_rate});
+    const double drum = p.winch.max_rope_speed / p.winch.radius;
+    pp.AddChannel({drives[3].name, drives[3].unit, layout, -drum, drum});
+  }
+  // The initial drives: zero — the passive response (the A-frame and the drum held).
+  problem.initial_decision = Eigen::VectorXd::Zero(pp.FullSize());
+  problem.criteria = DefaultCriteria(model.Variant());
+  // Omega and the constraints are maxima and minima over [0, T]: the optimiser sees their values
+  // over parts of 0.1 s (the rope's period is about 0.3 s) and constrains each, a smooth
+  // minimax, with SLSQP.
+  problem.parts = std::max(1, static_cast<int>(std::lround(p.motion.duration / 0.1)));
+  problem.method = "slsqp";
+  problem.max_evaluations = 1500;
+  return problem;
+}
+
+std::vector<ComparedOutput> AFrameCrane::ComparedOutputs() const {
+  return {{"displacement", 1e-3, kNaN}, {"rope_force", kNaN, 0.01}, {"tip_deflection", kNaN, kNaN}};
+}
+
+std::vector<FigureSpec> AFrameCrane::Figures() const {
+  return {{"load_path.png", "The load's path in space (x astern, z up)", {"z_N"}, "z_N [m]",
+           "x_N", "x_N [m]"},
+          {"displacement.png", "The load's distance from where it started", {"displacement"},
+           "|r_N - r_N(0)| [m]"},
+          {"rope_force.png", "Rope tension", {"rope_force"}, "S [N]"},
+          {"angle.png", "A-frame angle", {"gamma"}, "gamma [rad]"},
+          {"torque.png", "Drum torque the prescribed alpha'' needs", {"torque"}, "M [N m]"}};
+}
+
+}  // namespace rfekit::crane::aframe
