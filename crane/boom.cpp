@@ -131,7 +131,8 @@ class ReducedBoom final : public PlanarBoomBody {
     const VectorXd p = Eigen::Map<const VectorXd>(q_, m_);
     const double cp = cs_, sp = sn_;
     const double w = b.psi_tip.dot(p);
-    const Vector2d tip_force = tip_force_at(Vector2d(cp * L_ - sp * w, sp * L_ + cp * w));
+    const Vector2d foot = moving_base_ ? base_.position : Vector2d::Zero();
+    const Vector2d tip_force = tip_force_at(foot + Vector2d(cp * L_ - sp * w, sp * L_ + cp * w));
     forces[0] = -g_ * (b.S_1 * cp - sp * b.d.dot(p)) +
                 tip_force.dot(Vector2d(-cp * w - sp * L_, -sp * w + cp * L_));
     forces.tail(m_) = -b.omega.array().square().matrix().cwiseProduct(p) - g_ * cp * b.d +
@@ -227,8 +228,10 @@ class FullBoom final : public PlanarBoomBody {
     const Vector2d base = moving_base_ ? base_.position : Vector2d::Zero();
     // Elastic part alone: the chain's potential without gravity (1/2 sum c_k phi_k^2).
     e.elastic = rfe::ChainPotentialEnergy(*model_, ws_, base, q_, Vector2d::Zero());
-    e.kinetic = rfe::ChainKineticEnergy(*model_, ws_, q_, v_);
     e.gravity = rfe::ChainPotentialEnergy(*model_, ws_, base, q_, gravity_) - e.elastic;
+    // Last: the potentials redo the kinematics at rest, the kinetic energy with the rates, and
+    // the momentum below reads its centroid velocities.
+    e.kinetic = rfe::ChainKineticEnergy(*model_, ws_, q_, v_);
     if (moving_base_) {
       // In the crane's frame: T = T_rel + v_B . sum m_i v_Ci,rel + 1/2 M |v_B|^2.
       Vector2d momentum = Vector2d::Zero();
@@ -247,7 +250,7 @@ class FullBoom final : public PlanarBoomBody {
   void StaticForces(const std::function<Vector2d(const Vector2d&)>& tip_force_at,
                     Eigen::Ref<VectorXd> forces) override {
     v_.setZero();
-    rfe::ChainKinematics(*model_, Vector2d::Zero(), q_, v_, ws_);
+    rfe::ChainKinematics(*model_, moving_base_ ? base_.position : Vector2d::Zero(), q_, v_, ws_);
     tip_[0].force = tip_force_at(ws_.joint[n_ + 1]);
     rfe::ChainBiasForces(*model_, ws_, q_, v_, gravity_, tip_, forces);
     forces = -forces;

@@ -107,7 +107,8 @@ class PlanarBoomBody {
   // After SetState (rates ignored): the generalised forces at rest [Q_theta, Q_q]
   // (1 + DeformationCount() values) of gravity, the elastic forces and the force at the tip,
   // which may depend on where the tip is (a rope to a fixed anchor): tip_force(r_T) is called
-  // with the tip position. Zero at a static equilibrium. For the static problems of the initial
+  // with the tip position (the foot where SetBase put it; its motion is ignored). Zero at a
+  // static equilibrium. For the static problems of the initial
   // state, not for a right-hand side.
   virtual void StaticForces(const std::function<Eigen::Vector2d(const Eigen::Vector2d&)>& tip_force,
                             Eigen::Ref<Eigen::VectorXd> forces) = 0;

@@ -27,6 +27,12 @@ bool SlsqpOptions::IsValid(std::string* error) const {
         << ", must be finite and >= 0";
   } else if (!(feasibility_margin >= 0.0 && feasibility_margin <= 1e-3)) {
     msg << "SlsqpOptions: feasibility_margin = " << feasibility_margin << ", must be in [0, 1e-3]";
+  } else if (!(restart_gain >= 0.0 && restart_gain < 1.0)) {
+    msg << "SlsqpOptions: restart_gain = " << restart_gain << ", must be in [0, 1)";
+  } else if (stall_gradients < 1) {
+    msg << "SlsqpOptions: stall_gradients = " << stall_gradients << ", must be >= 1";
+  } else if (max_restarts < 0) {
+    msg << "SlsqpOptions: max_restarts = " << max_restarts << ", must be >= 0";
   } else if (max_evaluations < 1) {
     msg << "SlsqpOptions: max_evaluations = " << max_evaluations << ", must be >= 1";
   } else if (threads < 1) {
@@ -47,8 +53,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Thrown through NLopt (as nlopt::forced_stop) when the budget cannot pay for the next step.
+// Thrown through NLopt (as nlopt::forced_stop) when the budget cannot pay for the next step, and
+// when the best point has not improved for SlsqpOptions::stall_gradients gradients.
 struct BudgetExhausted {};
+struct Stalled {};
 
 // One run: the evaluations at the current point and its finite-difference Jacobians (in u), the
 // best point, and the NLopt callbacks.
@@ -195,6 +203,7 @@ class SlsqpRun {
 
   std::exception_ptr error;  // an exception of an evaluator, rethrown after optimize()
   bool budget_hit = false;
+  bool stalled = false;
 
   // The best point (see the header for the rule).
   bool best_set = false;
@@ -217,6 +226,9 @@ class SlsqpRun {
       f();
     } catch (const BudgetExhausted&) {
       budget_hit = true;
+      throw nlopt::forced_stop();
+    } catch (const Stalled&) {
+      stalled = true;
       throw nlopt::forced_stop();
     } catch (const nlopt::forced_stop&) {
       throw;
@@ -255,6 +267,7 @@ class SlsqpRun {
     best_x = p.x;
     best_eval = p.eval;
     ++improvements_;
+    gradients_without_gain_ = 0;
     if (options_.record_history) {
       summary_->history.push_back({improvements_, summary_->evaluations, merit, p.eval.value,
                                    std::numeric_limits<double>::quiet_NaN()});
@@ -290,6 +303,10 @@ class SlsqpRun {
   // Forward differences in u, all n in parallel; a failed one is retried backwards.
   void Differences() {
     if (summary_->evaluations + n_ > options_.max_evaluations) throw BudgetExhausted{};
+    if (++gradients_without_gain_ > options_.stall_gradients) {
+      gradients_without_gain_ = 0;
+      throw Stalled{};
+    }
     const double h = options_.difference_step;
     std::vector<double> u(u_);
     for (int i = 0; i < n_; ++i) {
@@ -357,6 +374,7 @@ class SlsqpRun {
   Eigen::MatrixXd jac_terms_, jac_g_, jac_h_;  // jac_g_: of the inequality rows
   Eigen::VectorXd rows_, difference_rows_;       // the inequality rows at the base and a difference
   int improvements_ = 0;
+  int gradients_without_gain_ = 0;
 };
 
 double ObjectiveCallback(unsigned /*n*/, const double* y, double* grad, void* data) {
@@ -390,49 +408,79 @@ void SlsqpMinimizer::Minimize(const Problem& problem, const Eigen::VectorXd& x0,
 
   TerminationType termination = TerminationType::kConverged;
   std::string message;
+  std::vector<double> lb(static_cast<std::size_t>(dim), 0.0), ub(static_cast<std::size_t>(dim), 1.0);
+  if (run.Epigraph()) {
+    lb[static_cast<std::size_t>(n)] = -HUGE_VAL;
+    ub[static_cast<std::size_t>(n)] = HUGE_VAL;
+  }
+  // SLSQP's quasi-Newton Hessian can stall it before the optimum (on a minimax with many nearly
+  // active terms it stops on its x tolerance while the best point still improves): it restarts
+  // from the best point with a fresh Hessian until a restart gains less than restart_gain.
+  int restarts = 0;
   try {
-    const double t0 = run.Start(y);
-    if (run.Epigraph()) y[static_cast<std::size_t>(n)] = t0;
-    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
-    std::vector<double> lb(static_cast<std::size_t>(dim), 0.0), ub(static_cast<std::size_t>(dim), 1.0);
-    if (run.Epigraph()) {
-      lb[static_cast<std::size_t>(n)] = -HUGE_VAL;
-      ub[static_cast<std::size_t>(n)] = HUGE_VAL;
-    }
-    opt.set_lower_bounds(lb);
-    opt.set_upper_bounds(ub);
-    opt.set_xtol_abs(options_.x_tolerance);
-    if (options_.f_tolerance_relative > 0.0) opt.set_ftol_rel(options_.f_tolerance_relative);
-    opt.set_min_objective(ObjectiveCallback, &run);
-    const std::vector<double> tol_g = run.InequalityTolerances();
-    if (!tol_g.empty()) opt.add_inequality_mconstraint(InequalityCallback, &run, tol_g);
-    const std::vector<double> tol_h = run.EqualityTolerances();
-    if (!tol_h.empty()) opt.add_equality_mconstraint(EqualityCallback, &run, tol_h);
-    double f = 0.0;
-    const nlopt::result result = opt.optimize(y, f);
-    switch (result) {
-      case nlopt::XTOL_REACHED: message = "SLSQP: x tolerance reached"; break;
-      case nlopt::FTOL_REACHED: message = "SLSQP: relative f tolerance reached"; break;
-      case nlopt::SUCCESS: message = "SLSQP: converged"; break;
-      default: message = "SLSQP result code " + std::to_string(static_cast<int>(result)); break;
+    for (;; ++restarts) {
+      const double before = run.best_set ? run.best_key : HUGE_VAL;
+      const bool before_feasible = run.best_set && run.best_feasible;
+      if (restarts > 0) {
+        for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = (run.best_x[i] - lower[i]) / range[i];
+      }
+      const double t0 = run.Start(y);
+      if (run.Epigraph()) y[static_cast<std::size_t>(n)] = t0;
+      nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
+      opt.set_lower_bounds(lb);
+      opt.set_upper_bounds(ub);
+      opt.set_xtol_abs(options_.x_tolerance);
+      if (options_.f_tolerance_relative > 0.0) opt.set_ftol_rel(options_.f_tolerance_relative);
+      opt.set_min_objective(ObjectiveCallback, &run);
+      const std::vector<double> tol_g = run.InequalityTolerances();
+      if (!tol_g.empty()) opt.add_inequality_mconstraint(InequalityCallback, &run, tol_g);
+      const std::vector<double> tol_h = run.EqualityTolerances();
+      if (!tol_h.empty()) opt.add_equality_mconstraint(EqualityCallback, &run, tol_h);
+      double f = 0.0;
+      nlopt::result result = nlopt::FAILURE;
+      bool stalled = false;
+      try {
+        result = opt.optimize(y, f);
+      } catch (const nlopt::roundoff_limited&) {
+        if (run.error) std::rethrow_exception(run.error);
+        result = nlopt::ROUNDOFF_LIMITED;
+      } catch (const nlopt::forced_stop&) {
+        if (run.error) std::rethrow_exception(run.error);
+        if (!run.stalled) throw;
+        run.stalled = false;
+        stalled = true;
+      }
+      switch (result) {
+        case nlopt::XTOL_REACHED: message = "SLSQP: x tolerance reached"; break;
+        case nlopt::FTOL_REACHED: message = "SLSQP: relative f tolerance reached"; break;
+        case nlopt::SUCCESS: message = "SLSQP: converged"; break;
+        case nlopt::ROUNDOFF_LIMITED: message = "SLSQP: stopped, limited by round-off"; break;
+        default: message = "SLSQP result code " + std::to_string(static_cast<int>(result)); break;
+      }
+      if (stalled) {
+        message = "SLSQP: no better point in " + std::to_string(options_.stall_gradients) +
+                  " gradients";
+      }
+      const bool gained = run.best_set && ((run.best_feasible && !before_feasible) ||
+                                           run.best_key < before - options_.restart_gain * std::abs(before));
+      if (!gained || restarts >= options_.max_restarts) break;
     }
   } catch (const BudgetExhausted&) {
     run.budget_hit = true;
   } catch (const nlopt::forced_stop&) {
     if (run.error) std::rethrow_exception(run.error);
-  } catch (const nlopt::roundoff_limited&) {
-    if (run.error) std::rethrow_exception(run.error);
-    message = "SLSQP: stopped, limited by round-off";
   } catch (const std::runtime_error& e) {
     if (run.error) std::rethrow_exception(run.error);
     termination = TerminationType::kFailure;
     message = std::string("SLSQP failure: ") + e.what();
   }
+  if (restarts > 0) message += " (after " + std::to_string(restarts) + " restart(s))";
   if (run.error) std::rethrow_exception(run.error);
   if (run.budget_hit) {
     termination = TerminationType::kMaxEvaluations;
     message = "used max_evaluations = " + std::to_string(options_.max_evaluations) +
-              " (a gradient costs " + std::to_string(n) + " evaluations)";
+              " (a gradient costs " + std::to_string(n) + " evaluations; " +
+              std::to_string(restarts) + " restart(s))";
   }
 
   summary->has_solution = run.best_set;

@@ -25,16 +25,27 @@
 namespace rfekit::optim {
 
 struct SlsqpOptions {
-  // Forward-difference step in u (a fraction of each variable's range); in (0, 0.1].
+  // Forward-difference step in u (a fraction of each variable's range); in (0, 0.1]. On the
+  // A-frame's minimax 1e-6 beat 1e-5 and 1e-7 (docs/optimisation.md): a longer step blurs the
+  // tiny optima of pure heave, a shorter one stalls on the kinks of the parts' maxima.
   double difference_step = 1e-6;
-  // Stop when a line search changes every u_i (and t) by less than this; in (0, 1).
-  double x_tolerance = 1e-6;
+  // Stop when a line search changes every u_i (and t) by less than this; in (0, 1). Tiny: a
+  // minimax objective far smaller than its sensitivities still improves by steps of 1e-7.
+  double x_tolerance = 1e-12;
   // Stop when a line search changes the objective by less than this, relative; >= 0.
-  double f_tolerance_relative = 1e-7;
+  double f_tolerance_relative = 1e-6;
   // SLSQP ends on its active constraints up to round-off, either side: it is given each
   // inequality tightened by this, in units of the constraint's scale (g/s <= tol/s - margin), so
   // that its optimum satisfies the real one; in [0, 1e-3].
   double feasibility_margin = 1e-7;
+  // A run that ends before the budget restarts from its best point with a fresh quasi-Newton
+  // Hessian while a run improves the best objective by more than restart_gain (relative);
+  // restart_gain in [0, 1), max_restarts >= 0.
+  double restart_gain = 1e-3;
+  int max_restarts = 20;
+  // A run also ends (and may restart) when its iterates have not improved the best point in
+  // this many gradients (SLSQP then wanders near a kink of the minimax); >= 1.
+  int stall_gradients = 25;
   int max_evaluations = 1000;  // the budget, differences included; >= 1
   int threads = 1;             // workers of the differences; >= 1
   bool record_history = true;  // one IterationRecord per improvement of the best point

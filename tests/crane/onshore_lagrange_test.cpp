@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "lagrange_check.h"
+
 #include "crane/onshore/onshore_model.h"
 #include "optim/drive_function.h"
 #include "crane_test_util.h"
@@ -92,21 +94,8 @@ Energy FullEnergy(const OnshoreModel& crane, double t, double k_frozen) {
   const int n = static_cast<int>(sdes.size());
   const double g = crane.Params().gravity;
   Energy e;
-  e.T = [&crane, &rfes, n](const VectorXd& q, const VectorXd& v) {
-    double T = CommonKinetic(crane.Params(), v);
-    double th = q[0], om = v[0];
-    Vector2d vr(0.0, 0.0);
-    for (int i = 0; i <= n; ++i) {
-      if (i > 0) {
-        th += q[3 + i];
-        om += v[3 + i];
-      }
-      const Vector2d ep(-std::sin(th), std::cos(th));
-      const Vector2d vc = vr + rfes[i].centroid * om * ep;
-      T += 0.5 * rfes[i].mass * vc.squaredNorm() + 0.5 * rfes[i].inertia * om * om;
-      vr += rfes[i].length * om * ep;
-    }
-    return T;
+  e.T = [&crane, &rfes](const VectorXd& q, const VectorXd& v) {
+    return CommonKinetic(crane.Params(), v) + testing::ChainKinetic(rfes, q[0], v[0], q.data() + 4, v.data() + 4);
   };
   e.V = [&crane, &rfes, &sdes, n, g, t, k_frozen](const VectorXd& q) {
     double V = 0.0;
@@ -163,33 +152,16 @@ void CheckLagrange(const OnshoreCraneParams& params, const ModelOptions& options
     const double k_r = out[onshore::kRopeStiffness];
     const Energy e = options.form == BoomForm::kFull ? FullEnergy(crane, t, k_r)
                                                      : ReducedEnergy(crane, t, k_r);
-    const auto mass = [&](const VectorXd& qq) {
-      Eigen::MatrixXd A(nq, nq);
-      for (int i = 0; i < nq; ++i) {
-        for (int j = 0; j < nq; ++j) {
-          const VectorXd ei = VectorXd::Unit(nq, i), ej = VectorXd::Unit(nq, j);
-          A(i, j) = e.T(qq, ei + ej) - e.T(qq, ei) - e.T(qq, ej);  // polarisation
-        }
-      }
-      return A;
-    };
-    const Eigen::MatrixXd A = mass(q);
-    const VectorXd Adot_v =
-        (mass(q + kFdStep * v) - mass(q - kFdStep * v)) * v / (2.0 * kFdStep);
     // Round-off floor of the central differences: 10 eps |E| / h (|V| ~ 3e6 J: ~0.07 N).
-    const double floor = 10.0 * 2.2e-16 * (std::abs(e.V(q)) + e.T(q, v)) / kFdStep;
+    const testing::LagrangeTerms L = testing::LagrangeTermsAt(e.T, e.V, q, v, a, kFdStep);
     for (int k = 0; k < nq; ++k) {
-      const VectorXd dq = kFdStep * VectorXd::Unit(nq, k);
-      const double dT = (e.T(q + dq, v) - e.T(q - dq, v)) / (2.0 * kFdStep);
-      const double dV = (e.V(q + dq) - e.V(q - dq)) / (2.0 * kFdStep);
-      const double Aa = A.row(k).dot(a);
       const double Q_nc = k == 1 ? torque : 0.0;
-      const double residual = Aa + Adot_v[k] - dT + dV - Q_nc;
-      const double scale = std::abs(Aa) + std::abs(Adot_v[k]) + std::abs(dT) + std::abs(dV) +
-                           std::abs(Q_nc);
-      EXPECT_LE(std::abs(residual), kRelativeTolerance * scale + floor)
+      const double residual = L.A_a[k] + L.A_dot_v[k] - L.dT_dq[k] + L.dV_dq[k] - Q_nc;
+      const double scale = std::abs(L.A_a[k]) + std::abs(L.A_dot_v[k]) + std::abs(L.dT_dq[k]) +
+                           std::abs(L.dV_dq[k]) + std::abs(Q_nc);
+      EXPECT_LE(std::abs(residual), kRelativeTolerance * scale + L.floor)
           << ToString(options.form) << " trial " << trial << " coordinate "
-          << crane.CoordinateNames()[k] << ": A q'' = " << Aa << ", dV/dq = " << dV;
+          << crane.CoordinateNames()[k] << ": A q'' = " << L.A_a[k] << ", dV/dq = " << L.dV_dq[k];
     }
   }
 }

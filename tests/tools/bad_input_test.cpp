@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -129,6 +130,32 @@ const BadFile kBadFiles[] = {
     {"unknown_crane_kind.toml", "3:8", "crane.kind", "one of \"onshore\"", "\"offshore\" (a string)"},
     {"constraint_without_bound.toml", "2:1", "constraint[0].max",
      "a bound max = ... or min = ... for a new constraint", "nothing: the key is required"},
+    // A-frame model files ([crane] kind = "aframe" and one table): ranges of single keys.
+    {"aframe_pitch_above_45.toml", "6:19", "vessel.pitch_amplitude", "a number in [0, 45] (degrees)",
+     "50.0"},
+    {"aframe_min_tension_one.toml", "6:15", "rope.min_tension", "a number in [0, 1) (dimensionless)",
+     "1.0"},
+    {"aframe_negative_load_mass.toml", "6:8", "load.mass", "a positive number (kg)", "-5000.0"},
+    {"aframe_gamma_intervals_zero.toml", "6:19", "motion.gamma_intervals",
+     "an integer >= 1 (uniform sub-intervals of gamma'')", "0"},
+    {"aframe_output_dt_below_dt.toml", "7:13", "integration.output_dt", "a number >= 0.002 (s)", "0.001"},
+    {"aframe_initial_rates_maybe.toml", "6:17", "motion.initial_rates", "one of \"zero\", \"free\"",
+     "\"maybe\""},
+    // Checks across keys: the message is at the first of the keys involved that the file writes.
+    {"aframe_min_angle_above_max.toml", "6:13", "aframe.min_angle", "max_angle > min_angle (degrees)",
+     "min_angle = 30, max_angle = 25"},
+    {"aframe_angle_outside_limits.toml", "6:9", "aframe.angle",
+     "an angle in [min_angle, max_angle] = [-25, 25] degrees", "30 degrees"},
+    {"aframe_torque_limits_unordered.toml", "6:14", "winch.min_torque", "max_torque > min_torque",
+     "min_torque = 2, max_torque = 2"},
+    {"aframe_drum_at_top.toml", "10:8", "winch.drum", "a drum away from the A-frame's top [25, 13] m",
+     "drum [25, 13] m"},
+    // Keys and tables of the A-frame crane only.
+    {"aframe_vessel_unknown_key.toml", "6:1", "vessel.heave_amplitud", "a known key of [vessel]",
+     "an unknown key"},
+    {"aframe_onshore_table.toml", "5:2", "deck", "a known top-level table", "an unknown key"},
+    {"aframe_objective_onshore_channel.toml", "7:11", "objective.channel",
+     "an output channel of the aframe crane", "\"elongation_ratio\""},
     // Drive CSV files (run with the built-in model: the torque variant, whose drive channel is
     // `torque` (a single channel's column may be called `value`), over the lift [0, 9] s).
     {"drive_empty.csv", "1:1", "", "a header 't,torque' and at least 2 rows", "no header"},
@@ -366,6 +393,29 @@ TEST(FuzzRegression, DriveCsvInputsReadOrAreRejectedCleanly) {
       EXPECT_EQ(std::string(e.what()).rfind("<fuzz>:", 0), 0u) << e.what();
     }
   }
+}
+
+// The control of the aframe_*.toml files: the minimal file they are made from, without an
+// error, loads and runs (each is this file plus one table or key, so its error is the only one).
+// On the rigid A-frame with the default data and zero drives the passive Omega is 4.88903 m
+// (docs/aframe-crane.md).
+TEST(BadInput, TheMinimalAFrameFileWithoutErrorLoadsAndRuns) {
+  const fs::path dir = FreshOutDir("aframe_control");
+  fs::create_directories(dir);
+  const fs::path model = dir / "minimal.toml";
+  {
+    std::ofstream file(model);
+    file << "# The minimal A-frame model file: every other key takes its default.\n"
+            "[crane]\n"
+            "kind = \"aframe\"\n";
+  }
+  const fs::path out = dir / "out";
+  const CommandResult r =
+      RunWithTimeout("simulate '" + model.string() + "' --boom rigid --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("Omega = 4.88903, feasible")) << r.output;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  fs::remove_all(dir);
 }
 
 }  // namespace
