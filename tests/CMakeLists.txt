@@ -1,6 +1,7 @@
 # GoogleTest suites: tests/<module>/*_test.cpp -> one executable per module (rfekit_<module>_tests),
 # registered with CTest test by test and labelled with the module's name. Files named
-# *_slow_test.cpp go into a second executable labelled "slow" (left out of the sanitizer run).
+# *_slow_test.cpp go into a second executable labelled "<module>_slow" (the label regex "slow"
+# matches it: left out of the sanitizer run).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -23,10 +24,13 @@ function(rfekit_add_test_suite module)
       continue()
     endif()
     set(target rfekit_${module}_tests)
+    # One label: gtest_discover_tests splits a list-valued PROPERTIES argument, so "tools;slow"
+    # used to leave the slow tests labelled "tools" only (and run under the sanitizers). ctest's
+    # -L/-LE take regular expressions: "slow" selects "tools_slow".
     set(labels ${module})
     if(kind STREQUAL "slow")
       set(target rfekit_${module}_slow_tests)
-      list(APPEND labels slow)
+      set(labels ${module}_slow)
     endif()
     add_executable(${target} ${${kind}_sources})
     target_link_libraries(${target} PRIVATE ${ARGN} rfekit_test_support rfekit_options)

@@ -118,17 +118,17 @@ class AFrameSystem final : public System {
       return false;
     }
     const Vector2d F_load = rope.force_on_load - p_.drag * v_N;
-    // The drum turns with the vessel: its absolute angular acceleration is alpha'' + theta_v''.
-    const double torque = p_.winch.Torque(alpha_ddot + v.theta_ddot, rope.tension, x[nq + 1]);
-
     double moment = 0.0;
-    if (xdot != nullptr || y != nullptr) {
+    // The rigid A-frame has no deformation to integrate: its moment is an output only.
+    if (y != nullptr || (xdot != nullptr && n_def_ > 0)) {
       // The deformation's accelerations and the cylinders' moment (rigid: the whole moment of
       // the A-frame's inertia, weight and rope force about the hinge).
       moment = boom_->PrescribedAccelerations(theta_ddot, rope.force_on_sheave,
                                               xdot != nullptr ? xdot + nq + 4 : scratch_.data());
     }
     if (y != nullptr) {
+      // The drum turns with the vessel: its absolute angular acceleration is alpha'' + theta_v''.
+      const double torque = p_.winch.Torque(alpha_ddot + v.theta_ddot, rope.tension, x[nq + 1]);
       const Vector2d d = r_N - model_->Equilibrium().load;
       y[kGamma] = x[0];
       y[kGammaDot] = x[nq];
