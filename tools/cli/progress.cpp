@@ -1,13 +1,26 @@
 #include "tools/cli/progress.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 
 namespace rfekit::cli {
+
+ProgressLine::ProgressLine(bool quiet) : quiet_(quiet), terminal_(isatty(fileno(stderr)) == 1) {}
 
 void ProgressLine::Update(const std::string& text, bool force) {
   if (quiet_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
+  if (!terminal_) {
+    if (!force && last_ != std::chrono::steady_clock::time_point{} &&
+        now - last_ < std::chrono::seconds(10))
+      return;
+    last_ = now;
+    std::fprintf(stderr, "%s\n", text.c_str());
+    std::fflush(stderr);
+    return;
+  }
   if (!force && open_ && now - last_ < std::chrono::milliseconds(100)) return;
   last_ = now;
   std::string line = "\r" + text;

@@ -1,6 +1,8 @@
 #pragma once
-// A progress line on stderr for long runs (docs/architecture.md): rewritten in place at most ten
-// times a second, silenced by --quiet. Thread-safe.
+// A progress line on stderr for long runs (docs/architecture.md): on a terminal rewritten in place
+// at most ten times a second; into a file or a pipe (a log, CI) one whole line per forced update
+// and at most one every ten seconds otherwise, so the log stays readable. Silenced by --quiet.
+// Thread-safe.
 
 #include <chrono>
 #include <mutex>
@@ -10,7 +12,7 @@ namespace rfekit::cli {
 
 class ProgressLine {
  public:
-  explicit ProgressLine(bool quiet) : quiet_(quiet) {}
+  explicit ProgressLine(bool quiet);
   ~ProgressLine() { Finish(); }
 
   // Shows `text` (rate-limited unless `force`).
@@ -22,6 +24,7 @@ class ProgressLine {
 
  private:
   bool quiet_;
+  bool terminal_;
   bool open_ = false;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point last_{};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -175,7 +176,9 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
       rk4.dt = StabilityLimitedRk4Step(*model, drives);
       rk4.t_end = model->StartTime() +
                   std::min(options.full_rk4_horizon, problem.criteria.t_end - model->StartTime());
-      say(std::string("bench: timing ") + c.name + " with RK4 at " + std::to_string(rk4.dt) + " s");
+      char step[32];
+      std::snprintf(step, sizeof step, "%.3g", rk4.dt);
+      say(std::string("bench: timing ") + c.name + " with RK4 at " + step + " s");
       result.same_integrator.push_back(
           TimeModel(c.name, *model, problem.criteria, drives, rk4, 1, rhs_ns, rhs_wall_ns));
     }
