@@ -198,7 +198,9 @@ void KillSweep(bool check_figures) {
   const pid_t ref = Spawn(ShortStudy(reference_dir));
   int status = 0;
   ASSERT_EQ(::waitpid(ref, &status, 0), ref);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  // 8 evaluations may leave the optimum infeasible (exit code 3): the outputs are written all the
+  // same, which is what the sweep needs.
+  ASSERT_TRUE(WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3)) << status;
   const double duration = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto reference = ReadFolder(reference_dir);
   ASSERT_GE(reference.size(), 5u);

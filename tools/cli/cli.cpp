@@ -37,7 +37,9 @@ void PrintMainHelp(std::ostream& out) {
   }
   out << "\n'rfekit <command> --help' describes each command's options.\n"
          "Exit codes: 0 success, 1 a run that failed (divergence, solver failure),\n"
-         "2 bad usage or bad input.\n";
+         "2 bad usage or bad input, 3 outputs written but the result fails a check\n"
+         "(an infeasible optimum, a verification that violates a constraint or differs\n"
+         "from the reduced model by more than --verify-tolerance): read the message.\n";
 }
 
 }  // namespace

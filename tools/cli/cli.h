@@ -1,7 +1,8 @@
 #pragma once
 // The `rfekit` command line: one entry per subcommand (docs/architecture.md). Each command parses
 // its own options with Boost.Program_options and returns an exit code:
-//   0 success, 1 a run that failed (divergence, solver failure), 2 bad usage or bad input.
+//   0 success, 1 a run that failed (divergence, solver failure), 2 bad usage or bad input,
+//   3 outputs written but the result fails a check the user relies on.
 
 #include <functional>
 #include <span>
@@ -14,6 +15,8 @@ namespace rfekit::cli {
 inline constexpr int kExitSuccess = 0;
 inline constexpr int kExitRunFailed = 1;
 inline constexpr int kExitBadInput = 2;
+// Outputs written, but the result fails a check the user relies on (tools/study/checks.h).
+inline constexpr int kExitCheckFailed = 3;
 
 // Thrown for bad command-line usage (unknown option, wrong type, out-of-range or contradictory
 // options). Mapped to exit code 2; the message names the option.

@@ -1,6 +1,7 @@
 #include "tools/cli/command_line.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -185,6 +186,21 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+int ReportFailedChecks(const std::string& command, const std::vector<study::FailedCheck>& failed) {
+  std::fflush(stdout);  // after the run's own summary lines
+  for (const auto& f : failed) {
+    std::fprintf(stderr, "rfekit %s: check failed (%s): %s\n", command.c_str(), f.check.c_str(),
+                 f.message.c_str());
+    if (!f.cause.empty()) std::fprintf(stderr, "  likely cause: %s\n", f.cause.c_str());
+  }
+  if (failed.empty()) return kExitSuccess;
+  std::fprintf(stderr,
+               "rfekit %s: the outputs are written, but the result failed %zu check(s): do not "
+               "use it as a good result (exit code 3)\n",
+               command.c_str(), failed.size());
+  return kExitCheckFailed;
 }
 
 }  // namespace rfekit::cli

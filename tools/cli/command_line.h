@@ -14,6 +14,7 @@
 
 #include "crane/crane_definition.h"
 #include "tools/io/model_file.h"
+#include "tools/study/checks.h"
 
 namespace rfekit::cli {
 
@@ -82,5 +83,10 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
                               bool allow_full);
 
 int DefaultThreads();
+
+// After the outputs are written: prints each failed check on stderr ("rfekit COMMAND: check
+// failed: ...", with its likely cause) and returns kExitCheckFailed, or kExitSuccess when none
+// failed.
+int ReportFailedChecks(const std::string& command, const std::vector<study::FailedCheck>& failed);
 
 }  // namespace rfekit::cli

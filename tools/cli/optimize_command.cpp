@@ -1,6 +1,7 @@
 // rfekit optimize [MODEL] [options]: the study — optimise the drive on the reduced model, then
 // replay the optimum on the full RFE model (docs/optimisation.md). With no MODEL it runs the study
 // of the built-in default model: the README's main job.
+#include <chrono>
 #include <cstdio>
 
 #include "optim/minimizer_registry.h"
@@ -38,6 +39,9 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
       .Text("drive", "drive CSV to start from instead of the model's initial drive (on the "
                      "parameterisation's nodes, e.g. an earlier drive.csv)")
       .Flag("no-rigid", "skip the extra optimisation on the rigid boom (curve II)")
+      .Real("verify-tolerance", "%",
+            "largest relative difference of the objective between the reduced and the full "
+            "model that passes the verification check (exit code 3 above it)", 5.0)
       .Text("out", "output folder", "out/optimize")
       .Flag("quiet", "no progress output on stderr");
   const auto parsed = ParseCommandLine("optimize", "[MODEL] [options]", options, args,
@@ -62,6 +66,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   study.initial_step = parsed.Real("initial-step", 1e-9, 1.0);
   study.problem.penalty_weight = parsed.Real("penalty-weight", 1e-6, 1e12);
   study.optimise_rigid_too = !parsed.Flag("no-rigid");
+  study.verify_tolerance = parsed.Real("verify-tolerance", 1e-9, 1e6) / 100.0;
   std::string error;
   if (!study.IsValid(&error)) throw UsageError(error);
   study::Study problem{file.crane.get(), std::nullopt};
@@ -95,13 +100,31 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
                                 {"elements", study.full_elements},
                                 {"drive", start_drive},
                                 {"optimise_rigid_too", study.optimise_rigid_too},
+                                {"verify_tolerance", study.verify_tolerance},
                                 {"out", parsed.Text("out")}}};
   const bool quiet = parsed.Flag("quiet");
   ProgressLine progress(quiet);
+  // "optimising on modal-3: 120 of 600 evaluations, best merit 1.09121, about 4 s left": the
+  // merit is the penalised objective the optimiser minimises (the objective itself once every
+  // constraint holds; docs/optimisation.md).
+  const int budget = study.max_evaluations * study.starts;
+  std::string stage_name;
+  auto stage_start = std::chrono::steady_clock::now();
   study.progress = [&](const std::string& stage, int evaluations, double best) {
-    char line[160];
-    std::snprintf(line, sizeof(line), "%s: %d evaluations, best merit %.5f", stage.c_str(),
-                  evaluations, best);
+    const auto now = std::chrono::steady_clock::now();
+    if (stage != stage_name) {
+      stage_name = stage;
+      stage_start = now;
+    }
+    const double elapsed = std::chrono::duration<double>(now - stage_start).count();
+    char eta[48] = "";
+    if (evaluations > 0 && evaluations < budget && elapsed > 0.5) {
+      std::snprintf(eta, sizeof(eta), ", at most %.0f s left",
+                    elapsed / evaluations * (budget - evaluations));
+    }
+    char line[200];
+    std::snprintf(line, sizeof(line), "%s: %d of at most %d evaluations, best merit %.6g%s",
+                  stage.c_str(), evaluations, budget, best, eta);
     progress.Update(line);
   };
   progress.Message("rfekit optimize: model " + file.source + " (" + std::string(crane.Kind()) +
@@ -119,10 +142,15 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   }
   if (!quiet) {
     const std::string& name = m.criteria.objective_name;
-    std::printf("%s initial %.4f -> optimal %.4f on %s (%s, %d evaluations)\n", name.c_str(),
+    std::printf("%s initial %.4f -> optimal %.4f on %s (%s, %d evaluations", name.c_str(),
                 m.initial.result.objective, m.optimal.result.objective, m.optimal.model.c_str(),
                 m.optimal.result.feasible ? "feasible" : "INFEASIBLE",
                 m.optimisation.total_evaluations);
+    if (!result.rigid_optimal.name.empty() && study.boom != crane::BoomForm::kRigid) {
+      std::printf("; %d more on the rigid boom for curve II",
+                  result.rigid_optimisation.total_evaluations);
+    }
+    std::printf(")\n");
     std::printf("replay on %s: %s %.4f, relative difference %.3f %%, constraints %s\n",
                 m.verification.model.c_str(), name.c_str(), m.verification.result.objective,
                 100.0 * m.relative_difference,
@@ -131,7 +159,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
                 out.string().c_str());
   }
   if (!result.ok) throw RunError(result.message);
-  return kExitSuccess;
+  return ReportFailedChecks("optimize", result.failed_checks);
 }
 
 }  // namespace rfekit::cli

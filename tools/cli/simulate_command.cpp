@@ -2,6 +2,7 @@
 // of any kind with a given drive (default: the model's initial drive), writing trajectory.csv and
 // summary.json (docs/architecture.md).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "crane/simulator.h"
@@ -111,8 +112,14 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
                                 {"elements", model->Elements()},
                                 {"integrator", parsed.Text("integrator")},
                                 {"dt", dt}}};
-  const nlohmann::json summary =
+  nlohmann::json summary =
       io::SimulationSummaryJson(run, *model, command, drive_source, provenance, wall);
+  // verify: the replay must satisfy the constraints (exit code 3 otherwise).
+  std::vector<study::FailedCheck> failed;
+  if (verify && run.result.ok) {
+    failed = study::CheckReplay(run.result.constraints, model->Name());
+    summary["checks"] = io::FailedChecksJson(failed, std::nan(""));
+  }
 
   // A failed run writes nothing: earlier results in --out stay intact.
   if (!run.result.ok) throw RunError("simulation failed: " + run.result.integration.message);
@@ -127,7 +134,7 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
                 run.result.integrator.c_str(), run.result.dof, run.result.BriefReport().c_str(),
                 (out / "summary.json").string().c_str());
   }
-  return kExitSuccess;
+  return ReportFailedChecks(command, failed);
 }
 
 }  // namespace

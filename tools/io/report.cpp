@@ -86,8 +86,17 @@ std::string RenderReportHtml(const Report& report) {
           "th{background:#eee}caption{text-align:left;font-weight:bold;padding:.3em 0}\n"
           "figure{margin:1em 0}figcaption{font-size:.9em;color:#555}img{max-width:100%}\n"
           "pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}\n"
+          ".warning{border:2px solid #b00;background:#fff0f0;padding:.6em 1em;margin:1em 0}"
+          ".warning strong{color:#b00}\n"
        << "</style>\n</head>\n<body>\n<h1>" << HtmlEscape(report.title) << "</h1>\n";
   if (!report.subtitle.empty()) html << "<p><em>" << HtmlEscape(report.subtitle) << "</em></p>\n";
+  if (!report.warnings.empty()) {
+    html << "<div class=\"warning\" role=\"alert\"><strong>This result failed "
+         << report.warnings.size() << (report.warnings.size() == 1 ? " check" : " checks")
+         << "</strong>\n<ul>\n";
+    for (const auto& w : report.warnings) html << "<li>" << HtmlEscape(w) << "</li>\n";
+    html << "</ul></div>\n";
+  }
   for (const auto& section : report.sections) {
     html << "<h2>" << HtmlEscape(section.title) << "</h2>\n";
     RenderParagraphs(section.text, html);

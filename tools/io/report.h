@@ -31,6 +31,8 @@ struct ReportSection {
 struct Report {
   std::string title;
   std::string subtitle;
+  // Shown first, in a box that cannot be missed: the checks the result failed (exit code 3).
+  std::vector<std::string> warnings;
   std::vector<ReportSection> sections;
 };
 

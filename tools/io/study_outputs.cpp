@@ -191,6 +191,17 @@ std::string DriveCsvOf(const optim::DriveParameterisation& p, const Eigen::Vecto
   return DriveCsvText(kind, variant, channels);
 }
 
+nlohmann::json FailedChecksJson(const std::vector<study::FailedCheck>& failed,
+                                double verify_tolerance) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& f : failed) {
+    list.push_back({{"check", f.check}, {"message", f.message}, {"cause", f.cause}});
+  }
+  nlohmann::json j = {{"passed", failed.empty()}, {"failed", list}};
+  if (std::isfinite(verify_tolerance)) j["verify_tolerance"] = verify_tolerance;
+  return j;
+}
+
 nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenance& provenance) {
   const study::CaseResult& m = s.main;
   const auto all_satisfied = [](const crane::SimulationResult& r) { return r.ok && r.feasible; };
@@ -243,6 +254,7 @@ nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenanc
   if (!m.optimal.trajectory.channels().empty()) {
     j["trajectory_columns"] = TrajectoryColumnsJson(m.optimal.trajectory.channels());
   }
+  j["checks"] = FailedChecksJson(s.failed_checks, s.options.verify_tolerance);
   j["timings"] = {{"optimise_seconds", m.optimise_seconds},
                   {"verify_seconds", m.verify_seconds},
                   {"wall_seconds", s.wall_seconds}};
@@ -354,11 +366,19 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   report.subtitle = "model: " + provenance.model + "; " + s.kind + " crane, " + s.variant +
                     " variant; optimised on " + m.optimal.model + " with " + s.options.method +
                     ", verified on " + m.verification.model;
+  for (const auto& f : s.failed_checks) {
+    report.warnings.push_back("Check " + f.check + " failed: " + f.message +
+                              (f.cause.empty() ? "." : ". Likely cause: " + f.cause + "."));
+  }
   {
     ReportSection section;
     section.title = "Result";
-    section.text = "The drive was optimised on the reduced model and replayed on the full RFE "
-                   "model (the two-model approach). " +
+    section.text = std::string(s.failed_checks.empty()
+                                   ? "The drive was optimised on the reduced model and replayed "
+                                     "on the full RFE model (the two-model approach); every "
+                                     "check passed. "
+                                   : "The best drive the optimiser found FAILS the checks listed "
+                                     "at the top of this page: do not use it as an optimum. ") +
                    criteria.objective_name + ": " + criteria.objective_description + ".";
     ReportTable t;
     t.header = {"run", "model", criteria.objective_name, "feasible"};

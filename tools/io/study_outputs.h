@@ -41,6 +41,11 @@ struct RunProvenance {
   nlohmann::json options;  // the effective options
 };
 
+// {passed, failed: [{check, message, cause}], verify_tolerance}: the checks a user relies on
+// (tools/study/checks.h); verify_tolerance left out when NaN.
+nlohmann::json FailedChecksJson(const std::vector<study::FailedCheck>& failed,
+                                double verify_tolerance);
+
 // summary.json of the study (the contract fields listed in docs/optimisation.md, and more).
 nlohmann::json StudySummaryJson(const study::StudySummary& summary, const RunProvenance& provenance);
 

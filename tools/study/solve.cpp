@@ -88,6 +88,8 @@ bool StudyOptions::IsValid(std::string* error) const {
     e = "initial_step must be in (0, 1], got " + std::to_string(initial_step);
   } else if (full_elements < 0) {
     e = "full_elements must be >= 0 (0 = the model file's), got " + std::to_string(full_elements);
+  } else if (!(verify_tolerance > 0.0 && std::isfinite(verify_tolerance))) {
+    e = "verify_tolerance must be > 0, got " + std::to_string(verify_tolerance);
   } else if (!(problem.penalty_weight > 0.0)) {
     e = "penalty_weight must be > 0, got " + std::to_string(problem.penalty_weight);
   } else {
@@ -263,6 +265,7 @@ void Solve(const StudyOptions& requested, const Study& study, StudySummary* summ
       s.rigid_optimal.name = "rigid_optimal";
     }
   }
+  if (s.ok) s.failed_checks = CheckCase(s.main, options.verify_tolerance);
   s.wall_seconds = SecondsSince(start);
 }
 

@@ -24,6 +24,7 @@
 #include "crane/trajectory.h"
 #include "optim/drive_function.h"
 #include "optim/multi_start.h"
+#include "tools/study/checks.h"
 #include "tools/study/crane_problem.h"
 
 namespace rfekit::study {
@@ -45,6 +46,9 @@ struct StudyOptions {
   double initial_step = 0.1;     // initial step as a fraction of each variable's range, (0, 1]
   int full_elements = 0;         // sdes of the RFE boom of every form; 0 = the model file's
   bool verify = true;            // replay the optimum on the full model
+  // The replay's objective must lie within this relative difference of the reduced model's
+  // (check verification_agreement, tools/study/checks.h), > 0.
+  double verify_tolerance = kDefaultVerifyTolerance;
   bool optimise_rigid_too = true;  // Solve: also optimise on m = 0 (the paper's curve II)
   ProblemOptions problem;          // penalty weight, integrator of the candidates
   // Progress (called serialised): stage name, evaluations so far, best penalised value.
@@ -109,6 +113,9 @@ struct StudySummary {
   CaseResult main;            // the reduced model's optimisation and the verification
   StudyRun rigid_optimal;     // the optimum on the rigid boom (empty name when not run)
   optim::MultiStartSummary rigid_optimisation;
+  // The checks of the main case that failed (CheckCase with options.verify_tolerance): a
+  // finished study whose result must not be read as a good one (exit code 3 of the CLI).
+  std::vector<FailedCheck> failed_checks;
   double wall_seconds = 0.0;
 };
 
