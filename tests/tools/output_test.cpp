@@ -2,7 +2,11 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
+#include <memory>
+#include <thread>
+#include <vector>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -90,6 +94,87 @@ TEST(Output, InterruptDuringWriteRemovesTheTemporaryAndKeepsEarlierResults) {
   const std::string content = ReadAll(dir / "summary.json");
   EXPECT_TRUE(content == "earlier result\n" || content.size() == (64u << 20)) << content.size();
   EXPECT_EQ(CountEntries(dir), 1);
+  fs::remove_all(dir);
+}
+
+// Threads writing the same file and their own files at once (maps and Python write from several
+// threads): every file ends whole — one writer's complete content — and no temporary remains.
+// Under ThreadSanitizer (the tsan preset) this also checks the registry of temporaries for races.
+TEST(Output, ConcurrentAtomicWritesAreWholeAndLeaveNoTemporary) {
+  const fs::path dir = FreshDir("concurrent");
+  constexpr int kThreads = 8;
+  constexpr int kRounds = 40;
+  auto content = [](int thread, int round) {
+    return std::string(4096 + 97 * thread + round, static_cast<char>('a' + thread));
+  };
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i) {
+    threads.emplace_back([&, i] {
+      for (int r = 0; r < kRounds; ++r) {
+        WriteFileAtomically(dir / "shared.txt", content(i, r));
+        WriteFileAtomically(dir / ("own" + std::to_string(i) + ".txt"), content(i, r));
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  const std::string shared = ReadAll(dir / "shared.txt");
+  ASSERT_FALSE(shared.empty());
+  const int writer = shared[0] - 'a';
+  ASSERT_GE(writer, 0);
+  ASSERT_LT(writer, kThreads);
+  EXPECT_EQ(shared, content(writer, static_cast<int>(shared.size()) - 4096 - 97 * writer));
+  for (int i = 0; i < kThreads; ++i) {
+    EXPECT_EQ(ReadAll(dir / ("own" + std::to_string(i) + ".txt")), content(i, kRounds - 1));
+  }
+  EXPECT_EQ(CountEntries(dir), kThreads + 1);
+  fs::remove_all(dir);
+}
+
+// Temporaries registered by many threads at once are all removed by the interrupt handler: a
+// child process registers one per thread, then is killed.
+TEST(Output, InterruptRemovesTheTemporariesOfEveryThread) {
+  const fs::path dir = FreshDir("interrupt_threads");
+  constexpr int kThreads = 16;
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    InstallInterruptHandlers();
+    std::atomic<int> registered{0};
+    std::vector<std::thread> threads;
+    std::vector<std::unique_ptr<PendingTemporary>> guards(kThreads);
+    for (int i = 0; i < kThreads; ++i) {
+      threads.emplace_back([&, i] {
+        const fs::path tmp = dir / (".t" + std::to_string(i) + ".tmp");
+        std::ofstream(tmp) << "partial";
+        guards[i] = std::make_unique<PendingTemporary>(tmp);
+        registered.fetch_add(1);
+      });
+    }
+    for (auto& t : threads) t.join();
+    if (registered.load() == kThreads) ::raise(SIGTERM);
+    ::_exit(99);  // not reached when the handler runs
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_EQ(CountEntries(dir), 0);
+  fs::remove_all(dir);
+}
+
+// A folder that cannot take a file is reported before any work, naming it.
+TEST(Output, CheckWritableDirectoryNamesTheFolder) {
+  const fs::path dir = FreshDir("writable");
+  EXPECT_NO_THROW(CheckWritableDirectory(dir / "new" / "sub"));
+  EXPECT_NO_THROW(CheckWritableDirectory(dir));
+  EXPECT_EQ(CountEntries(dir), 0);  // nothing created, the probe removed
+  std::ofstream(dir / "file") << "x";
+  try {
+    CheckWritableDirectory(dir / "file" / "sub");
+    FAIL() << "a folder below a file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "file" / "sub").string()), std::string::npos);
+  }
   fs::remove_all(dir);
 }
 

@@ -56,6 +56,12 @@ int RunBenchCommand(const std::vector<std::string>& args) {
 
   const io::LoadedModel file = LoadCommandModel(parsed);
   bench.variant = ParseVariant(*file.crane, parsed.Text("variant"));
+  for (const char* option : {"json", "plot"}) {
+    if (parsed.Has(option) && parsed.Text(option) != "-") {
+      const std::filesystem::path folder = std::filesystem::path(parsed.Text(option)).parent_path();
+      CheckOutputFolder(option, folder.empty() ? "." : folder);
+    }
+  }
   ProgressLine progress(quiet);
   bench.progress = [&](const std::string& text) { progress.Update(text, true); };
   study::BenchResult result = study::RunBench(*file.crane, bench);

@@ -58,12 +58,19 @@ int RunCli(const std::vector<std::string>& args) {
     std::cout << "rfekit " << kVersion << "\n";
     return kExitSuccess;
   }
+  // The British spellings the docs use are aliases.
+  const std::string name = first == "optimise" ? "optimize" : first;
   const Command* command = nullptr;
+  std::vector<std::string> names;
   for (const auto& c : Commands()) {
-    if (c.name == first) command = &c;
+    if (c.name == name) command = &c;
+    names.push_back(c.name);
   }
   if (command == nullptr) {
     std::cerr << "rfekit: error: unknown command '" << first << "'\n";
+    const std::string hint = io::NearestNameHint(first, names, "commands");
+    if (!hint.empty()) std::cerr << "  hint: " << hint << "\n";
+    std::cerr << "\n";
     PrintMainHelp(std::cerr);
     return kExitBadInput;
   }

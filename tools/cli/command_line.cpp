@@ -8,6 +8,7 @@
 
 #include "tools/cli/cli.h"
 #include "tools/io/input_error.h"
+#include "tools/io/output.h"
 
 namespace rfekit::cli {
 
@@ -46,7 +47,8 @@ OptionSet& OptionSet::Unsigned(const std::string& name, const std::string& help,
 OptionSet& OptionSet::Real(const std::string& name, const std::string& unit,
                            const std::string& help, std::optional<double> fallback) {
   auto* v = po::value<double>();
-  if (fallback) v->default_value(*fallback);
+  // Shown as written ("0.1"), not as Boost's 17 digits ("0.10000000000000001").
+  if (fallback) v->default_value(*fallback, io::FormatNumber(*fallback));
   const std::string text = help + (unit == "-" ? "" : " [" + unit + "]");
   description_.add_options()(name.c_str(), v, text.c_str());
   expected_[name] = unit == "-" ? "a number" : "a number (" + unit + ")";
@@ -186,6 +188,14 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+void CheckOutputFolder(const std::string& option, const std::filesystem::path& folder) {
+  try {
+    io::CheckWritableDirectory(folder);
+  } catch (const std::runtime_error& e) {
+    throw UsageError("--" + option + " '" + folder.string() + "' cannot be used: " + e.what());
+  }
 }
 
 int ReportFailedChecks(const std::string& command, const std::vector<study::FailedCheck>& failed) {

@@ -5,6 +5,7 @@
 // "--dt expects a number (s), got 'abc'").
 
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
@@ -83,6 +84,10 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
                               bool allow_full);
 
 int DefaultThreads();
+
+// Checks before any work that the folder of option `option` (e.g. "out") can be written, creating
+// it when missing; UsageError naming the option, the folder and the reason otherwise (exit 2).
+void CheckOutputFolder(const std::string& option, const std::filesystem::path& folder);
 
 // After the outputs are written: prints each failed check on stderr ("rfekit COMMAND: check
 // failed: ...", with its likely cause) and returns kExitCheckFailed, or kExitSuccess when none

@@ -102,6 +102,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
                                 {"optimise_rigid_too", study.optimise_rigid_too},
                                 {"verify_tolerance", study.verify_tolerance},
                                 {"out", parsed.Text("out")}}};
+  CheckOutputFolder("out", parsed.Text("out"));
   const bool quiet = parsed.Flag("quiet");
   ProgressLine progress(quiet);
   // "optimising on modal-3: 120 of 600 evaluations, best merit 1.09121, about 4 s left": the

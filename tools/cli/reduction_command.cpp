@@ -92,6 +92,7 @@ int RunReductionCommand(const std::vector<std::string>& args) {
     study.drives = io::DrivesFromCsv(csv, p.parameterisation);
   }
 
+  CheckOutputFolder("out", parsed.Text("out"));
   ProgressLine progress(quiet);
   study.progress = [&](const std::string& text) { progress.Update(text, true); };
   const auto start = std::chrono::steady_clock::now();

@@ -72,6 +72,7 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   }
   form.variant = ParseVariant(crane, variant);
 
+  CheckOutputFolder("out", parsed.Text("out"));
   const auto start = std::chrono::steady_clock::now();
   const auto model = crane.Build(form);
   const crane::DriveProblem problem = crane.Problem(*model);

@@ -22,23 +22,31 @@ namespace rfekit::io {
 namespace {
 
 // Temporary files being written, for removal from a signal handler (async-signal-safe: fixed
-// storage, unlink and _exit only).
-constexpr int kMaxPendingFiles = 32;
+// storage, lock-free atomics, unlink and _exit only). A slot is claimed (kFree -> kClaimed) before
+// its path is copied and published (kReady) after, so two threads registering at once never
+// share a slot, and the handler only reads paths that are complete.
+constexpr int kMaxPendingFiles = 64;
 constexpr int kMaxPathLength = 4096;
+enum SlotState : int { kFree = 0, kClaimed = 1, kReady = 2 };
 struct PendingFile {
-  std::atomic<bool> used{false};
+  std::atomic<int> state{kFree};
   std::atomic<int> writer{0};  // pid of a child process writing the file, 0 if none
   char path[kMaxPathLength] = {};
 };
 std::array<PendingFile, kMaxPendingFiles> g_pending;
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
+
+// Unique suffix of each temporary in this process (threads writing the same file at once).
+std::atomic<unsigned long> g_temporary_counter{0};
 
 int RegisterPending(const std::string& path) {
   if (path.size() + 1 > kMaxPathLength) return -1;
   for (int i = 0; i < kMaxPendingFiles; ++i) {
-    bool expected = false;
-    if (g_pending[i].used.load() == false) {
+    int expected = kFree;
+    if (g_pending[i].state.compare_exchange_strong(expected, kClaimed)) {
       std::memcpy(g_pending[i].path, path.c_str(), path.size() + 1);
-      if (g_pending[i].used.compare_exchange_strong(expected, true)) return i;
+      g_pending[i].state.store(kReady);
+      return i;
     }
   }
   return -1;
@@ -47,13 +55,13 @@ int RegisterPending(const std::string& path) {
 void UnregisterPending(int slot) {
   if (slot >= 0) {
     g_pending[slot].writer.store(0);
-    g_pending[slot].used.store(false);
+    g_pending[slot].state.store(kFree);
   }
 }
 
 extern "C" void HandleInterrupt(int signal_number) {
   for (auto& p : g_pending) {
-    if (!p.used.load()) continue;
+    if (p.state.load() != kReady) continue;
     const int writer = p.writer.load();
     if (writer > 0) {
       ::kill(writer, SIGKILL);
@@ -92,6 +100,37 @@ void EnsureDirectory(const std::filesystem::path& dir) {
   if (ec) throw std::runtime_error("cannot create folder '" + dir.string() + "': " + ec.message());
 }
 
+void CheckWritableDirectory(const std::filesystem::path& dir) {
+  // The nearest folder that exists: `dir` itself, or the ancestor the later write would create
+  // `dir` in. Nothing is created (a run that fails later leaves no empty folder behind).
+  std::filesystem::path existing = dir.empty() ? std::filesystem::path(".") : dir;
+  std::error_code ec;
+  while (!std::filesystem::exists(existing, ec)) {
+    if (!existing.has_parent_path() || existing.parent_path() == existing) {
+      existing = ".";
+      break;
+    }
+    existing = existing.parent_path();
+  }
+  if (!std::filesystem::is_directory(existing, ec)) {
+    throw std::runtime_error("cannot write into folder '" + dir.string() + "': '" +
+                             existing.string() + "' is not a folder");
+  }
+  // A probe temporary, removed at once (permissions alone do not tell: root ignores them, a
+  // read-only file system does not).
+  const std::filesystem::path probe = TemporaryPathFor(existing / "write-check");
+  const int slot = RegisterPending(probe.string());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const std::string why = std::strerror(errno);
+    UnregisterPending(slot);
+    throw std::runtime_error("cannot write into folder '" + dir.string() + "': " + why);
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  UnregisterPending(slot);
+}
+
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
   // Built with += rather than operator+ chains: GCC 12 warns (-Wrestrict, a known false positive)
   // on "." + std::string.
@@ -99,6 +138,8 @@ std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
   name += path.filename().string();
   name += ".tmp.";
   name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(g_temporary_counter.fetch_add(1));
   return path.parent_path() / name;
 }
 

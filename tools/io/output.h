@@ -34,8 +34,10 @@ class PendingTemporary {
 // Creates the parent folder when missing. Throws std::runtime_error naming the path on failure.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
 
-// The temporary name a write to `path` uses: ".NAME.tmp.PID" in the same folder (same file
-// system, so the final rename is atomic).
+// A fresh temporary name for a write to `path`: ".NAME.tmp.PID.N" in the same folder (same file
+// system, so the final rename is atomic), N unique in the process, so threads writing the same
+// file at once never share a temporary (the last rename wins, each file whole). Thread-safe;
+// the interrupt handler's registry of temporaries is too.
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
 
 // Writes `json` (pretty, 2 spaces, trailing newline) atomically.
@@ -43,6 +45,12 @@ void WriteJsonAtomically(const std::filesystem::path& path, const nlohmann::json
 
 // Creates `dir` (and parents); throws std::runtime_error naming it when that fails.
 void EnsureDirectory(const std::filesystem::path& dir);
+
+// Checks that files can be written into `dir` (or, when it does not exist yet, into the nearest
+// existing ancestor a later write would create it in), by a probe temporary removed at once;
+// creates nothing. Commands call it before any work, so an unwritable --out is reported at once,
+// not after the computation. Throws std::runtime_error naming the folder and the reason.
+void CheckWritableDirectory(const std::filesystem::path& dir);
 
 // Provenance common to every summary.json: rfekit version, machine (host, CPU model, cores),
 // start time (UTC, ISO 8601).
