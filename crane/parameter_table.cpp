@@ -7,8 +7,27 @@
 
 namespace rfekit::crane {
 
+double PhysicalLimit(std::string_view unit) {
+  struct Range {
+    std::string_view unit;
+    double limit;
+  };
+  static constexpr std::array<Range, 18> kRanges = {{
+      {"m", 1e4},        {"kg", 1e9},        {"kg/m", 1e6},     {"kg m^2", 1e12},
+      {"N", 1e12},       {"N m^2", 1e16},    {"N/m", 1e14},     {"N s/m", 1e12},
+      {"N m s", 1e12},   {"s", 1e6},         {"m/s", 1e4},      {"m/s^2", 1e5},
+      {"rad/s", 1e5},    {"rad/s^2", 1e7},   {"degrees", 1e5},  {"rad", 1e4},
+      {"Hz", 1e5},       {"N m", 1e12},
+  }};
+  for (const auto& r : kRanges) {
+    if (r.unit == unit) return r.limit;
+  }
+  return 1e15;
+}
+
 bool NumberRule::Accepts(double v) const {
   if (!std::isfinite(v)) return false;
+  if (std::abs(v) > PhysicalLimit(unit)) return false;
   if (lower == Bound::kOpen && !(v > lo)) return false;
   if (lower == Bound::kClosed && !(v >= lo)) return false;
   if (upper == Bound::kOpen && !(v < hi)) return false;
@@ -34,6 +53,16 @@ std::string NumberRule::Expected() const {
   }
   s += unit == "-" ? " (dimensionless)" : " (" + unit + ")";
   if (!note.empty()) s += " " + note;
+  return s;
+}
+
+std::string NumberRule::ExpectedFor(double v) const {
+  std::string s = Expected();
+  const double limit = PhysicalLimit(unit);
+  if (std::isfinite(v) && std::abs(v) > limit) {
+    s += ", at most " + FormatNumber(limit) + " in magnitude (the physical range of " +
+         (unit == "-" ? std::string("dimensionless values") : "values in " + unit) + ")";
+  }
   return s;
 }
 

@@ -26,9 +26,12 @@ struct NumberRule {
   std::string unit;  // "-" for dimensionless
   std::string note;  // appended to the expectation, e.g. "(the boom length)"
 
+  // Finite, within the bounds, and within the physical range of its unit (PhysicalLimit).
   bool Accepts(double v) const;
   // "a positive number (N m^2)", "a number in [0, 1) (-) (zeta of ...)".
   std::string Expected() const;
+  // Expected(), and for a finite value beyond the physical range of the unit, that range.
+  std::string ExpectedFor(double v) const;
 
   static NumberRule Any(std::string unit);
   static NumberRule Between(Bound lower, double lo, double hi, Bound upper, std::string unit,
@@ -37,6 +40,12 @@ struct NumberRule {
   static NumberRule Positive(std::string unit);
   static NumberRule NonNegative(std::string unit);
 };
+
+// The largest magnitude a model file may give a quantity of `unit` (docs/model-files.md,
+// "Physical ranges"): far beyond any crane (a boom of 10 km, a load of 1e9 kg), but small enough
+// that sums and products of a model's values stay finite (two sections of 1e308 m made the boom
+// length infinite). 1e15 for a unit not in the table.
+double PhysicalLimit(std::string_view unit);
 
 // One table of a model file (possibly absent: then every read gives its fallback). Keys are
 // relative to the table; Path() gives the full key path for messages ("deck.heave_phase").

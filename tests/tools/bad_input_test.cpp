@@ -126,6 +126,12 @@ const BadFile kBadFiles[] = {
      "m from the tip"},
     {"y_min_above_tip.toml", "3:9", "lift.y_min",
      "a target height below the boom tip height L sin(phi0) = 25.9808 m", "30 m"},
+    // Physical ranges (docs/model-files.md) and the RFE division's own check, at their keys.
+    {"section_length_overflow.toml", "4:10", "boom.section[0].length",
+     "a positive number (m), at most 10000 in magnitude (the physical range of values in m)",
+     "1.0e308"},
+    {"massless_boom_tip.toml", "12:19", "boom.section[1].mass_per_length",
+     "a boom whose last rfe has mass", "the tip rfe [12.5, 15] m has no mass"},
     // Model files: the crane kind and the criteria tables.
     {"unknown_crane_kind.toml", "3:8", "crane.kind", "one of \"onshore\"", "\"offshore\" (a string)"},
     {"constraint_without_bound.toml", "2:1", "constraint[0].max",

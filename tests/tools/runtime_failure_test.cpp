@@ -201,6 +201,7 @@ void KillSweep(bool check_figures) {
   // 8 evaluations may leave the optimum infeasible (exit code 3): the outputs are written all the
   // same, which is what the sweep needs.
   ASSERT_TRUE(WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3)) << status;
+  const int reference_status = status;
   const double duration = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto reference = ReadFolder(reference_dir);
   ASSERT_GE(reference.size(), 5u);
@@ -226,8 +227,10 @@ void KillSweep(bool check_figures) {
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "terminated by signal " << WTERMSIG(status);
     const int code = WEXITSTATUS(status);
-    EXPECT_TRUE(code == 0 || code == 128 + signal_number) << code;
-    if (code != 0) ++killed;
+    // Finished (0, or 3: the 8-evaluation optimum may be infeasible) or killed.
+    const int finished = WEXITSTATUS(reference_status);
+    EXPECT_TRUE(code == finished || code == 128 + signal_number) << code;
+    if (code != finished) ++killed;
 
     for (const auto& [name, content] : ReadFolder(out)) {
       if (IsTemporary(name)) {

@@ -12,6 +12,7 @@
 
 #include <toml++/toml.h>
 
+#include "rfe/rfe_model.h"
 #include "tools/io/crane_kinds.h"
 #include "tools/io/input_error.h"
 
@@ -409,7 +410,7 @@ class TableView final : public crane::ParameterTable {
                     node.is_string() ? "write the number without quotes" : "");
     }
     if (!rule.Accepts(v)) {
-      context_.Fail(Valid(node.source().begin), path, rule.Expected(),
+      context_.Fail(Valid(node.source().begin), path, rule.ExpectedFor(v),
                     node.is_integer() ? std::to_string(node.as_integer()->get()) : Describe(node));
     }
     return v;
@@ -497,6 +498,22 @@ rfe::BeamSpec ReadBoom(const TableView& boom) {
       pm.inertia = m.Real("inertia", pm.inertia, Rule::NonNegative("kg m^2"));
       spec.point_masses.push_back(pm);
     }
+  }
+  // The division's own checks (a tip rfe with no mass makes the mass matrix singular), reported
+  // at the key to change: the last section's mass_per_length.
+  try {
+    static_cast<void>(rfe::RfeModel::Build(spec));
+  } catch (const std::invalid_argument& e) {
+    std::string why = e.what();
+    if (why.rfind("boom: ", 0) == 0) why = why.substr(6);
+    if (why.find("has no mass") == std::string::npos) {
+      boom.FailAt("section", "a boom the RFE division accepts", why);
+    }
+    boom.Element(*sections, "section", sections->size() - 1, kSectionKeys)
+        .FailAt("mass_per_length",
+                "a boom whose last rfe has mass (mass_per_length > 0 in the last section, or a "
+                "point mass in its last segment)",
+                why);
   }
   return spec;
 }
