@@ -60,6 +60,10 @@ DriveProblem CraneDefinition::Problem(const CraneModel& model) const {
   return p;
 }
 
+std::vector<PlausibilityNote> CraneDefinition::Plausibility() const {
+  return Boom() != nullptr ? BoomPlausibility(*Boom(), 9.81) : std::vector<PlausibilityNote>{};
+}
+
 std::string CraneDefinition::ResolveVariant(std::string_view variant) const {
   const std::vector<std::string> variants = Variants();
   if (variant.empty()) return variants.front();

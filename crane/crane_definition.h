@@ -18,6 +18,7 @@
 #include "crane/channel.h"
 #include "crane/crane_model.h"
 #include "crane/functional.h"
+#include "crane/plausibility.h"
 #include "optim/drive_parameterisation.h"
 #include "rfe/beam.h"
 
@@ -139,6 +140,10 @@ class CraneDefinition {
 
   // The figures of a study's report besides the drives (none: only the objective's channel).
   virtual std::vector<FigureSpec> Figures() const { return {}; }
+
+  // Values that are valid but far outside what cranes have (crane/plausibility.h): warnings
+  // before any work. The default judges the boom (BoomPlausibility at g = 9.81 m/s^2).
+  virtual std::vector<PlausibilityNote> Plausibility() const;
 
   // The variant `variant` names ("" = the default); throws std::invalid_argument naming the
   // known variants when it is not one of them.

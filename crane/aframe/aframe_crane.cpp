@@ -120,6 +120,17 @@ std::vector<ComparedOutput> AFrameCrane::ComparedOutputs() const {
   return {{"displacement", 1e-3, kNaN}, {"rope_force", kNaN, 0.01}, {"tip_deflection", kNaN, kNaN}};
 }
 
+std::vector<PlausibilityNote> AFrameCrane::Plausibility() const {
+  const AFrameParams& p = params_;
+  std::vector<PlausibilityNote> notes = BoomPlausibility(p.boom, p.gravity);
+  RopeAndLoadPlausibility(&notes, p.load.mass, p.gravity, p.rope.EA, "load.mass", "rope.EA");
+  // The frame's range in degrees: a span below 2 degrees was probably written in radians.
+  NoteIfOutside(&notes, "aframe.max_angle", "the A-frame's range of angles max_angle - min_angle",
+                (p.frame.max_angle - p.frame.min_angle) / kDegree, "degrees", 2.0, 180.0,
+                "is it in radians? the file takes degrees");
+  return notes;
+}
+
 std::vector<FigureSpec> AFrameCrane::Figures() const {
   return {{"load_path.png", "The load's path in space (x astern, z up)", {"z_N"}, "z_N [m]",
            "x_N", "x_N [m]"},

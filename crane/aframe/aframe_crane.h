@@ -33,6 +33,7 @@ class AFrameCrane final : public CraneDefinition {
   DriveProblem DefaultProblem(const CraneModel& model) const override;
   std::vector<ComparedOutput> ComparedOutputs() const override;
   std::vector<FigureSpec> Figures() const override;
+  std::vector<PlausibilityNote> Plausibility() const override;
 
   const AFrameParams& Params() const { return params_; }
 

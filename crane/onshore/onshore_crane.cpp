@@ -1,5 +1,6 @@
 // The onshore crane's channels, forms and drive problem (docs/onshore-crane.md,
 // docs/optimisation.md).
+#include <numbers>
 #include "crane/onshore/onshore_crane.h"
 
 #include <cmath>
@@ -278,6 +279,16 @@ Criteria OnshoreCrane::DefaultCriteria(std::string_view variant) const {
   check("deck_never_pulled", "contact_force", "deck contact force never negative");
   c.t_end = lift.t_B;
   return c;
+}
+
+std::vector<PlausibilityNote> OnshoreCrane::Plausibility() const {
+  const OnshoreCraneParams& p = params_;
+  std::vector<PlausibilityNote> notes = BoomPlausibility(p.boom, p.gravity);
+  RopeAndLoadPlausibility(&notes, p.load.mass, p.gravity, p.rope.EA, "load.mass", "hoist_rope.EA");
+  // phi0 in (0, 90) degrees: below 2 degrees it is probably radians (30 degrees = 0.52 rad).
+  NoteIfOutside(&notes, "crane.phi0", "the luffing angle phi0", p.phi0 * 180.0 / std::numbers::pi,
+                "degrees", 2.0, 90.0, "is it in radians? the file takes degrees");
+  return notes;
 }
 
 std::vector<FigureSpec> OnshoreCrane::Figures() const {

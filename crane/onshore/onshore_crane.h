@@ -36,6 +36,7 @@ class OnshoreCrane final : public CraneDefinition {
   std::vector<ComparedOutput> ComparedOutputs() const override;
   std::string LinearisationVariant() const override;
   std::vector<FigureSpec> Figures() const override;
+  std::vector<PlausibilityNote> Plausibility() const override;
   std::optional<OperatingPoint> LinearisationPoint(const CraneModel& model) const override;
 
   const OnshoreCraneParams& Params() const { return params_; }

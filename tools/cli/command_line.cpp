@@ -9,6 +9,7 @@
 #include "tools/cli/cli.h"
 #include "tools/io/input_error.h"
 #include "tools/io/output.h"
+#include "tools/io/plausibility.h"
 
 namespace rfekit::cli {
 
@@ -89,7 +90,8 @@ ParsedCommandLine ParseCommandLine(const std::string& command, const std::string
                                    const OptionSet& options, const std::vector<std::string>& args,
                                    const std::string& example) {
   po::options_description all("options");
-  all.add_options()("help,h", "print this help and exit");
+  all.add_options()("help,h", "print this help and exit")(
+      "strict", po::bool_switch(), "plausibility warnings of the model file are errors (exit 2)");
   all.add(options.description());
   po::options_description hidden;
   hidden.add_options()("model", po::value<std::string>(), "model file");
@@ -135,7 +137,14 @@ void RequireRange(const std::string& option, double value, double low, double hi
 }
 
 io::LoadedModel LoadCommandModel(const ParsedCommandLine& parsed) {
-  return parsed.model ? io::LoadModel(*parsed.model) : io::LoadBuiltinModel();
+  io::LoadedModel model = parsed.model ? io::LoadModel(*parsed.model) : io::LoadBuiltinModel();
+  // Valid but implausible values (a unit mistake, usually) before any work: warnings, or with
+  // --strict the first one as an error.
+  if (parsed.Flag("strict")) io::RequirePlausible(model);
+  for (const auto& warning : io::PlausibilityWarnings(model)) {
+    std::fprintf(stderr, "%s\n", warning.c_str());
+  }
+  return model;
 }
 
 std::string ParseVariant(const crane::CraneDefinition& crane, const std::string& text) {

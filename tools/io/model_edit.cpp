@@ -301,4 +301,30 @@ std::string WithModelValue(std::string_view text, std::string_view source_name,
   return edited;
 }
 
+std::pair<int, int> KeyPosition(std::string_view text, std::string_view key) {
+  std::vector<Step> steps;
+  toml::table root;
+  try {
+    steps = ParsePath("", key);
+    root = toml::parse(text);
+  } catch (const std::exception&) {
+    return {0, 0};
+  }
+  const toml::node* node = &root;
+  std::pair<int, int> where{1, 1};
+  for (const Step& step : steps) {
+    const toml::table* t = node->as_table();
+    const toml::node* next = t != nullptr ? t->get(step.name) : nullptr;
+    if (next != nullptr && step.index >= 0) {
+      const toml::array* a = next->as_array();
+      next = a != nullptr ? a->get(static_cast<std::size_t>(step.index)) : nullptr;
+    }
+    if (next == nullptr) break;
+    node = next;
+    where = {static_cast<int>(node->source().begin.line),
+             static_cast<int>(node->source().begin.column)};
+  }
+  return where;
+}
+
 }  // namespace rfekit::io

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 
 namespace rfekit::io {
@@ -34,5 +35,10 @@ std::string ModelValueLiteral(const ModelValue& value);
 // value itself: load the result for that.
 std::string WithModelValue(std::string_view text, std::string_view source_name,
                            std::string_view key, const ModelValue& value);
+
+// Where `key` is written in `text`: the 1-based line and column of its value, or of its table's
+// header when the file leaves the key out (1:1 for a top-level key or a table the file lacks).
+// {0, 0} when the text is not valid TOML or the path is malformed.
+std::pair<int, int> KeyPosition(std::string_view text, std::string_view key);
 
 }  // namespace rfekit::io
