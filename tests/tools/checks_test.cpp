@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "optim/uniform_layout.h"
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 #include "tools/io/model_edit.h"
 
@@ -26,10 +27,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using rfekit::testing::RunRfekit;
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using rfekit::testing::ReadAll;
 
 fs::path FreshDir(const std::string& name) {
   const fs::path dir =

@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 
 namespace rfekit::cli {
@@ -27,10 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using rfekit::testing::RunRfekit;
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using rfekit::testing::ReadAll;
 
 // Removes, at every depth, the keys that describe the run rather than its result.
 void StripRunFields(nlohmann::json& j) {

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/files.h"
 #include "tools/io/output.h"
 #include "tools/io/report.h"
 
@@ -29,10 +30,7 @@ fs::path FreshDir(const std::string& name) {
   return dir;
 }
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using rfekit::testing::ReadAll;
 
 int CountEntries(const fs::path& dir) {
   int n = 0;

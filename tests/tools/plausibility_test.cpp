@@ -15,6 +15,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 #include "tools/io/model_edit.h"
 #include "tools/io/model_file.h"
@@ -28,10 +29,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using rfekit::testing::RunRfekit;
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using rfekit::testing::ReadAll;
 
 TEST(Plausibility, TheShippedModelsRaiseNoWarning) {
   EXPECT_TRUE(PlausibilityWarnings(LoadBuiltinModel()).empty());
