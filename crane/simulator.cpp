@@ -99,7 +99,10 @@ class Simulator::Observer final : public rfe::IntegrationObserver, public Output
         row_(outputs),
         probe_(outputs) {}
 
-  void Reset(double t0, double t_end, double output_dt, TrajectorySink* sink) {
+  void Reset(double t0, double t_end, double output_dt, TrajectorySink* sink,
+             const std::atomic<bool>* stop) {
+    stop_ = stop;
+    stopped_ = false;
     t0_ = t0;
     t_end_ = t_end;
     output_dt_ = output_dt;
@@ -111,9 +114,14 @@ class Simulator::Observer final : public rfe::IntegrationObserver, public Output
   }
 
   bool DomainError() const { return domain_error_; }
+  bool Stopped() const { return stopped_; }
 
   bool OnStep(double t, Eigen::Ref<const Eigen::VectorXd> x, std::int64_t step,
               const rfe::DenseOutput* dense) override {
+    if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) {
+      stopped_ = true;
+      return false;
+    }
     if (!system_->Outputs(t, x, out_)) {
       domain_error_ = true;
       return false;
@@ -173,6 +181,8 @@ class Simulator::Observer final : public rfe::IntegrationObserver, public Output
   bool probe_ok_ = false;
   std::int64_t next_output_ = 0;
   bool domain_error_ = false;
+  const std::atomic<bool>* stop_ = nullptr;  // SimulationOptions::stop of the current run
+  bool stopped_ = false;
 };
 
 Simulator::Simulator(const CraneModel& model, const Criteria& criteria)
@@ -226,7 +236,7 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
   r.objective = r.objective_time = std::numeric_limits<double>::quiet_NaN();
   // The constraint, metric and check lists keep their elements (and their names' storage) from
   // run to run: filled at the end, emptied only when the run fails.
-  r.feasible = r.valid = false;
+  r.feasible = r.valid = r.stopped = false;
   r.warnings.clear();
   r.dof = model_->Dof();
   r.objective_name = criteria_.criteria().objective_name;
@@ -234,7 +244,7 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
 
   system_->SetDrives(drives);
   system_->StartState(x_);
-  observer_->Reset(t0, t_end, output_dt, sink);
+  observer_->Reset(t0, t_end, output_dt, sink, options.stop);
 
   rfe::Integrator* integrator = nullptr;
   if (kind == IntegratorKind::kRk4) {
@@ -273,8 +283,10 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
   r.integrator = r.integration.integrator;
   r.steps = r.integration.steps;
   r.rhs_evaluations = r.integration.rhs_evaluations;
+  r.stopped = observer_->Stopped();
+  if (r.stopped) r.integration.message = "stopped";
   r.ok = r.integration.termination == rfe::IntegrationTermination::kSuccess &&
-         !observer_->DomainError();
+         !observer_->DomainError() && !r.stopped;
   if (observer_->DomainError()) r.integration.message += "; " + system_->DomainMessage();
   if (r.ok) {
     r.objective = criteria_.Objective();

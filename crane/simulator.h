@@ -9,6 +9,7 @@
 // The simulator owns the right-hand side (workspace) and the integrators, reused by every Run();
 // with Run(drives, options, sink, &result) reusing `result`, a run allocates nothing per step.
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -45,6 +46,10 @@ struct SimulationOptions {
   double max_step = 2e-3;
   double t_end = std::numeric_limits<double>::quiet_NaN();  // s; NaN = the criteria's t_end
   double output_dt = 0.0;  // s, trajectory row interval (with a sink); 0 = the model's
+  // Cancellation (e.g. Ctrl-C in the Python API): read after every accepted step; once it reads
+  // true the run ends there with ok = false, `stopped` set and the message "stopped". Null =
+  // never stopped. The flag must outlive the run; another thread may set it at any time.
+  const std::atomic<bool>* stop = nullptr;
 
   bool IsValid(std::string* error) const;
 };
@@ -53,6 +58,7 @@ struct SimulationResult {
   // The integration itself. When !ok the objective is NaN, the constraint, metric and check
   // lists are empty, and `integration` says why (divergence: time, step, component, value).
   bool ok = false;
+  bool stopped = false;  // ended by SimulationOptions::stop (then !ok)
   rfe::IntegrationSummary integration;
   std::string integrator;  // "rk4", "cvode_bdf", ...
 

@@ -46,3 +46,36 @@ rfekit_add_test_suite(modal rfekit::modal)
 rfekit_add_test_suite(crane rfekit::crane)
 rfekit_add_test_suite(optim rfekit::optim)
 rfekit_add_test_suite(tools rfekit::cli)
+
+# The installed package (cmake/rfekit_install.cmake): tests/consumer built against a staging
+# install with find_package(rfekit). Labelled consumer_slow: it configures and compiles a
+# project (about half a minute), so the sanitizer run (which excludes "slow") leaves it out.
+add_test(NAME consumer.find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DRFEKIT=$<TARGET_FILE:rfekit> -DGENERATOR=${CMAKE_GENERATOR}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(consumer.find_package PROPERTIES LABELS consumer_slow TIMEOUT 600)
+
+# The Python package (tools/python, docs/python.md): one pytest run per file of tests/python,
+# with Debian's interpreter (the one the module was built for), labelled python; the examples'
+# run (examples/python) is python_slow.
+if(RFEKIT_BUILD_PYTHON)
+  set(rfekit_python_env
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "RFEKIT_BINARY=$<TARGET_FILE:rfekit>"
+      "RFEKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+  file(GLOB rfekit_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${rfekit_python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    set(label python)
+    if(name MATCHES "slow")
+      set(label python_slow)
+    endif()
+    add_test(NAME python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES LABELS ${label} TIMEOUT 300
+                         ENVIRONMENT "${rfekit_python_env}")
+  endforeach()
+endif()

@@ -2,7 +2,8 @@
 #   rfekit::study  tools/study/  the studies as a library (optimise + verify, reduction, bench); no I/O
 #   rfekit::io     tools/io/     model files and the crane-kind registry, outputs, plots, reports
 #   rfekit::cli    tools/cli/    the `rfekit` command line (option parsing, calls, messages)
-# and the `rfekit` executable (tools/cli/main.cpp).
+# and the `rfekit` executable (tools/cli/main.cpp); beside the CLI, the Python module
+#   tools/python/  `import rfekit` (pybind11), built with RFEKIT_BUILD_PYTHON
 
 file(GLOB RFEKIT_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
 add_library(rfekit_study ${RFEKIT_STUDY_SOURCES})
@@ -26,7 +27,8 @@ add_library(rfekit::io ALIAS rfekit_io)
 target_link_libraries(rfekit_io PUBLIC rfekit::study tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PRIVATE rfekit_options)
 rfekit_module_includes(rfekit_io tools/io)
-target_include_directories(rfekit_io PUBLIC ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(rfekit_io PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                                            $<INSTALL_INTERFACE:${RFEKIT_INSTALL_INCLUDEDIR}>)
 
 file(GLOB RFEKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM RFEKIT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
@@ -37,3 +39,8 @@ rfekit_module_includes(rfekit_cli tools/cli)
 
 add_executable(rfekit cli/main.cpp)
 target_link_libraries(rfekit PRIVATE rfekit::cli rfekit_options)
+
+# The Python module `rfekit` (docs/python.md): on top of rfekit::io, beside the CLI (not on it).
+if(RFEKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

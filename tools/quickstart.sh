@@ -16,13 +16,15 @@ case "$mode" in
 esac
 
 # Build tools, the libraries rfekit links (as listed in the README), the test and benchmark
-# frameworks, and gnuplot for the figures of the study.
+# frameworks, gnuplot for the figures of the study, and the Python module's build and tests
+# (pybind11, Debian's python3 with numpy, pytest and matplotlib: docs/python.md).
 packages=(
   g++ cmake ninja-build
   libeigen3-dev libsuitesparse-dev libspectra-dev libboost-program-options-dev
   libtomlplusplus-dev libsundials-dev libnlopt-cxx-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

@@ -62,30 +62,16 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   } else {
     form = ParseForm(parsed, crane, /*allow_full=*/true);
   }
-  // A drive file that records its variant is run in it unless --variant says otherwise (and a
-  // contradicting --variant is refused when the file is read).
-  std::string variant = parsed.Text("variant");
-  if (variant.empty() && parsed.Has("drive")) {
-    const io::DriveCsv meta = io::ReadDriveCsvMetadata(parsed.Text("drive"));
-    if (meta.kind.empty() || meta.kind == crane.Kind()) variant = meta.variant;
-  }
-  form.variant = ParseVariant(crane, variant);
+  const std::filesystem::path drive_file = parsed.Has("drive") ? parsed.Text("drive") : "";
+  form.variant = ParseVariant(crane, io::SimulationVariant(crane, parsed.Text("variant"), drive_file));
 
   const auto start = std::chrono::steady_clock::now();
   const auto model = crane.Build(form);
   const crane::DriveProblem problem = crane.Problem(*model);
-  std::vector<optim::DriveFunction> drives;
-  std::string drive_source = "initial drive of the model";
-  if (parsed.Has("drive")) {
-    drive_source = parsed.Text("drive");
-    const io::DriveCsv csv =
-        io::ReadDriveCsv(drive_source, io::ChannelNames(problem.parameterisation), crane.Kind(),
-                         form.variant);
-    io::CheckCoversLayouts(csv, problem.parameterisation);
-    drives = io::DrivesFromCsv(csv, problem.parameterisation);
-  } else {
-    drives = problem.parameterisation.Build(problem.initial_decision);
-  }
+  std::vector<optim::DriveFunction> drives =
+      io::SimulationDrives(crane, problem, form.variant, drive_file);
+  const std::string drive_source =
+      parsed.Has("drive") ? parsed.Text("drive") : "initial drive of the model";
   // An RK4 step above the stability limit of the model's highest frequency is reported before
   // integrating (the simulator makes the same test).
   const bool explicit_rk4 = simulation.integrator == crane::IntegratorKind::kRk4 ||

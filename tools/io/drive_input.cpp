@@ -74,4 +74,24 @@ std::optional<Eigen::VectorXd> DecisionFromCsv(const DriveCsv& csv,
   return full;
 }
 
+std::string SimulationVariant(const crane::CraneDefinition& crane, const std::string& requested,
+                              const std::filesystem::path& drive) {
+  // A drive file that records its variant is run in it unless the caller asks for another (and
+  // a contradicting request is refused when the file is read).
+  if (!requested.empty() || drive.empty()) return requested;
+  const DriveCsv meta = ReadDriveCsvMetadata(drive);
+  return meta.kind.empty() || meta.kind == crane.Kind() ? meta.variant : std::string();
+}
+
+std::vector<optim::DriveFunction> SimulationDrives(const crane::CraneDefinition& crane,
+                                                   const crane::DriveProblem& problem,
+                                                   const std::string& variant,
+                                                   const std::filesystem::path& drive) {
+  if (drive.empty()) return problem.parameterisation.Build(problem.initial_decision);
+  const DriveCsv csv =
+      ReadDriveCsv(drive, ChannelNames(problem.parameterisation), crane.Kind(), variant);
+  CheckCoversLayouts(csv, problem.parameterisation);
+  return DrivesFromCsv(csv, problem.parameterisation);
+}
+
 }  // namespace rfekit::io

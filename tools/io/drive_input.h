@@ -2,12 +2,15 @@
 // The drive a command runs, from a drive CSV (`--drive`): its functions for a crane model's
 // drive parameterisation, after checking that the file was made for this crane kind and variant.
 
+#include <filesystem>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "crane/crane_definition.h"
 #include "optim/drive_function.h"
 #include "optim/drive_parameterisation.h"
 #include "tools/io/drive_csv.h"
@@ -32,5 +35,21 @@ std::optional<Eigen::VectorXd> DecisionFromCsv(const DriveCsv& csv,
 
 // The parameterisation's channel names, to read a CSV with.
 std::vector<std::string> ChannelNames(const optim::DriveParameterisation& p);
+
+// The drive variant a simulation runs in (`rfekit simulate`, the Python API's simulate): the
+// requested one when given; else the one the drive file at `drive` records when it was made for
+// this crane kind; else "" (the kind's first). `drive` empty: no drive file. Throws InputError
+// when the file cannot be read.
+std::string SimulationVariant(const crane::CraneDefinition& crane, const std::string& requested,
+                              const std::filesystem::path& drive);
+
+// The drive functions a simulation of `problem` (crane.Problem(model) of a model built in
+// `variant`) runs: those of the drive CSV at `drive`, checked for the crane's kind, the variant
+// and the layouts' spans; the problem's initial drive when `drive` is empty. Throws InputError
+// for a bad file.
+std::vector<optim::DriveFunction> SimulationDrives(const crane::CraneDefinition& crane,
+                                                   const crane::DriveProblem& problem,
+                                                   const std::string& variant,
+                                                   const std::filesystem::path& drive);
 
 }  // namespace rfekit::io

@@ -28,6 +28,7 @@ class CraneProblem::Evaluator final : public optim::Evaluator {
     p.Expand(x, decision_);
     p.Build(decision_, &workspace_, drives_);
     simulator_.Run(drives_, problem_->options_.simulation, nullptr, &result_);
+    if (result_.stopped) throw StoppedError();
     if (!result_.ok || !result_.valid) return optim::EvaluationStatus::kFailure;
     out->value = result_.objective;
     if (out->terms.size() > 0) out->terms = result_.objective_parts;

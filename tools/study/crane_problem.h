@@ -15,6 +15,7 @@
 // nothing mutable.
 
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,7 +32,16 @@ struct ProblemOptions {
   double penalty_weight = 100.0;  // w of every constraint's exterior quadratic penalty, > 0
   // Scale of the eliminated values' bound constraints: this fraction of their channel's range.
   double eliminated_bound_scale = 0.05;
-  crane::SimulationOptions simulation;  // integrator settings of every candidate
+  crane::SimulationOptions simulation;  // integrator settings of every candidate; a candidate
+                                        // ended by simulation.stop throws StoppedError
+};
+
+// Thrown by an evaluation whose simulation was ended by SimulationOptions::stop: it leaves every
+// optimiser (they pass an evaluator's exception on, optim/problem.h) so that a cancelled study
+// returns after the candidate in flight instead of finishing its budget. RunCase catches it.
+class StoppedError : public std::runtime_error {
+ public:
+  StoppedError() : std::runtime_error("stopped") {}
 };
 
 class CraneProblem {

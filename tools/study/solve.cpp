@@ -173,7 +173,9 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
     }
     drive_problem.initial_decision = *study.start;
   }
-  const CraneProblem problem(*reduced, std::move(drive_problem), options.problem);
+  ProblemOptions problem_options = options.problem;
+  problem_options.simulation.stop = options.stop;
+  const CraneProblem problem(*reduced, std::move(drive_problem), problem_options);
   r.parameterisation = problem.Parameterisation();
   r.criteria = problem.Criteria();
   for (const auto& v : problem.Problem().variables) r.variable_names.push_back(v.name);
@@ -183,10 +185,18 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
     r.reduced_frequencies_hz.push_back(omega[i] / (2.0 * std::numbers::pi));
   }
   const std::string reduced_name = reduced->Name();
-  const crane::SimulationOptions& sim = options.problem.simulation;
+  const crane::SimulationOptions& sim = problem_options.simulation;
+  const auto stopped = [&](const StudyRun& run) {
+    if (!run.result.stopped) return false;
+    r.stopped = true;
+    r.message = "stopped";
+    r.wall_seconds = SecondsSince(case_start);
+    return true;
+  };
 
   const Eigen::VectorXd x0 = problem.InitialPoint();
   r.initial = SimulateDecision(problem, *reduced, problem.FullDecision(x0), sim, "initial", record);
+  if (stopped(r.initial)) return r;
   if (!r.initial.result.ok) {
     r.message = "the initial drive diverged on the " + reduced_name + " model: " +
                 r.initial.result.integration.message;
@@ -194,13 +204,21 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
   }
 
   const auto optimise_start = std::chrono::steady_clock::now();
-  r.optimisation = Optimise(problem, x0, options, "optimising on " + reduced_name);
+  try {
+    r.optimisation = Optimise(problem, x0, options, "optimising on " + reduced_name);
+  } catch (const StoppedError&) {
+    r.stopped = true;
+    r.message = "stopped";
+    r.wall_seconds = SecondsSince(case_start);
+    return r;
+  }
   if (!r.optimisation.best.has_solution) {
     r.message = "the optimisation found no simulable drive: " + r.optimisation.best.message;
     return r;
   }
   const Eigen::VectorXd optimum = problem.FullDecision(r.optimisation.best.best_x);
   r.optimal = SimulateDecision(problem, *reduced, optimum, sim, "optimal", record);
+  if (stopped(r.optimal)) return r;
   r.optimise_seconds = SecondsSince(optimise_start);
 
   r.relative_difference = std::numeric_limits<double>::quiet_NaN();
@@ -215,6 +233,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
     r.verification = SimulateDecision(problem, *full, optimum, FullModelSimulation(sim),
                                       "verification", record);
     r.verify_seconds = SecondsSince(verify_start);
+    if (stopped(r.verification)) return r;
     if (r.verification.result.ok && r.optimal.result.ok) {
       r.relative_difference =
           std::abs(r.verification.result.objective - r.optimal.result.objective) /
@@ -245,8 +264,9 @@ void Solve(const StudyOptions& requested, const Study& study, StudySummary* summ
 
   s.main = RunCase(study, options, /*record_trajectories=*/true);
   s.ok = s.main.ok;
+  s.stopped = s.main.stopped;
   s.message = s.main.message;
-  if (s.main.optimal.name.empty()) {
+  if (s.main.optimal.name.empty() || s.stopped) {
     // Nothing to compare with on the rigid boom.
   } else if (options.boom == crane::BoomForm::kRigid) {
     s.rigid_optimisation = s.main.optimisation;
@@ -257,6 +277,11 @@ void Solve(const StudyOptions& requested, const Study& study, StudySummary* summ
     rigid.boom = crane::BoomForm::kRigid;
     rigid.verify = false;
     CaseResult c = RunCase(study, rigid, /*record_trajectories=*/true);
+    if (c.stopped) {
+      s.ok = false;
+      s.stopped = true;
+      s.message = c.message;
+    }
     if (c.optimisation.best.has_solution && !c.optimal.name.empty()) {
       s.rigid_optimisation = c.optimisation;
       s.rigid_optimal = std::move(c.optimal);

@@ -11,6 +11,7 @@
 // RunCase is a pure function of its inputs (the crane definition and the options): a sweep gives
 // the same numbers however its cases are split over threads, processes or machines.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -49,6 +50,11 @@ struct StudyOptions {
   ProblemOptions problem;          // penalty weight, integrator of the candidates
   // Progress (called serialised): stage name, evaluations so far, best penalised value.
   std::function<void(const std::string& stage, int evaluations, double best)> progress;
+  // Cancellation (Ctrl-C in the Python API): when it reads true, the simulation in flight ends
+  // at its next step, the optimisers return after the candidates in flight, and the result says
+  // ok = false, stopped, "stopped". Null = never stopped. Must outlive the call; another thread
+  // may set it at any time. Overrides problem.simulation.stop.
+  const std::atomic<bool>* stop = nullptr;
 
   // False (with a message naming the field, its value and the rule) when unusable.
   bool IsValid(std::string* error) const;
@@ -74,6 +80,7 @@ struct StudyRun {
 // The outcome of one case: the optimisation on the reduced model and its verification.
 struct CaseResult {
   bool ok = false;
+  bool stopped = false;  // ended by StudyOptions::stop (then !ok, message "stopped")
   std::string message = "RunCase was not called";  // why not ok
   std::string variant;
   optim::DriveParameterisation parameterisation;  // the drives' nodes, units and end conditions
@@ -102,6 +109,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& options, bool record_
 
 struct StudySummary {
   bool ok = false;
+  bool stopped = false;  // ended by StudyOptions::stop (then !ok, message "stopped")
   std::string message = "Solve was not called";
   StudyOptions options;  // resolved (ResolveStudyOptions)
   std::string kind, variant;

@@ -1,0 +1,264 @@
+"""rfekit: crane motion planning by dynamic optimisation on RFE boom models (docs/python.md).
+
+    import rfekit
+    model = rfekit.load_model("examples/onshore.toml")   # or a TOML string; default_model()
+    model.set("load.mass", 7000)                          # checked like a model file
+    run = rfekit.simulate(model, boom="modal", modes=3)   # run.t, run.rope_force, run.objective
+    study = rfekit.optimize(model, threads=2)             # study.drives["torque"](t), ...
+
+Units are SI throughout (each channel's unit is in ``run.units``). Bad input raises ValueError
+with the message of the command line (file:line:col for model and drive files); a run that fails
+raises RuntimeError; Ctrl-C stops a run after its current integration step (KeyboardInterrupt).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Any, Callable, Dict, List, Optional, Union
+
+import numpy as np
+
+from . import _rfekit
+
+__all__ = [
+    "Model", "ModesResult", "Run", "OptimizeResult", "DriveFunction",
+    "load_model", "default_model", "modes", "simulate", "verify", "optimize", "method_names",
+]
+
+Model = _rfekit.Model
+DriveFunction = _rfekit.DriveFunction
+PathLike = Union[str, os.PathLike]
+
+
+def _is_toml_text(text: str) -> bool:
+    # A model's text has a line break or an assignment; a path has neither (a missing file is
+    # then reported as one, not as TOML).
+    return "\n" in text or "=" in text
+
+
+def load_model(path_or_toml: PathLike, *, source_name: str = "<string>") -> Model:
+    """A model file (path), or the text of one (a string holding a line break or '=').
+
+    Raises ValueError with the CLI's message (file:line:col, key, expected, found) when invalid.
+    """
+    if isinstance(path_or_toml, os.PathLike):
+        return _rfekit.load_file(os.fspath(path_or_toml))
+    if not isinstance(path_or_toml, str):
+        raise TypeError(f"load_model: expected a path or a TOML string, got {type(path_or_toml).__name__}")
+    if _is_toml_text(path_or_toml) and not os.path.exists(path_or_toml):
+        return _rfekit.load_string(path_or_toml, source_name)
+    return _rfekit.load_file(path_or_toml)
+
+
+def default_model() -> Model:
+    """The built-in model (examples/onshore.toml embedded at build time; source 'built-in')."""
+    return _rfekit.builtin_model()
+
+
+def method_names() -> List[str]:
+    """The optimisers ``optimize(method=...)`` accepts."""
+    return list(_rfekit.method_names())
+
+
+def _short(value: Any) -> str:
+    if isinstance(value, np.ndarray):
+        return f"array(shape={value.shape})"
+    if isinstance(value, dict):
+        keys = list(value)
+        more = f", ... ({len(keys)} keys)" if len(keys) > 6 else ""
+        return "{" + ", ".join(keys[:6]) + more + "}"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return repr(value)
+
+
+class _Repr:
+    """A dataclass __repr__ that shows arrays by shape and dicts by their keys."""
+
+    def __repr__(self) -> str:
+        fields = (f for f in dataclasses.fields(self) if f.repr)
+        return f"{type(self).__name__}(" + ", ".join(
+            f"{f.name}={_short(getattr(self, f.name))}" for f in fields) + ")"
+
+
+@dataclasses.dataclass(repr=False)
+class ModesResult(_Repr):
+    """Clamped bending modes of the boom (``rfekit modes``)."""
+
+    frequencies_hz: np.ndarray  # (K,) Hz, ascending
+    omega: np.ndarray           # (K,) rad/s
+    shapes: np.ndarray          # (n, K) rad: sde rotations per unit modal coordinate
+    elements: int               # n sdes
+    length: float               # m, the boom's length
+    method: str                 # "dense" or "sparse"
+
+
+def modes(model: Optional[Model] = None, *, elements: Optional[int] = None, modes: int = 6,
+          method: str = "auto") -> ModesResult:
+    """The ``modes`` lowest clamped modes of the model's boom (``rfekit modes``)."""
+    d = _rfekit.modes(model if model is not None else default_model(), elements, modes, method)
+    return ModesResult(**d)
+
+
+@dataclasses.dataclass(repr=False)
+class Run(_Repr):
+    """One simulated drive (``rfekit simulate``/``verify``, or a run of a study).
+
+    ``t`` (s) and one array per output channel (``channels[name]``, also ``run.<name>``), each
+    of shape (N,), in the unit ``units[name]``; ``constraints[name]`` is a dict with value,
+    limit, kind ('<=' or '>='), satisfied and unit; ``summary`` is the CLI's summary.json.
+    """
+
+    name: str
+    model: str
+    ok: bool
+    objective_name: str
+    objective: float
+    feasible: bool
+    constraints: Dict[str, Dict[str, Any]]
+    metrics: Dict[str, float]
+    t: np.ndarray
+    channels: Dict[str, np.ndarray]
+    drives: Dict[str, DriveFunction]
+    units: Dict[str, str] = dataclasses.field(default_factory=dict, repr=False)
+    summary: Optional[Dict[str, Any]] = dataclasses.field(default=None, repr=False)
+    decision: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
+    variant: str = ""
+    dof: int = 0
+    steps: int = 0
+    integrator: str = ""
+    checks: Dict[str, Dict[str, Any]] = dataclasses.field(default_factory=dict, repr=False)
+    descriptions: Dict[str, str] = dataclasses.field(default_factory=dict, repr=False)
+    drive_units: Dict[str, str] = dataclasses.field(default_factory=dict, repr=False)
+    objective_time: float = float("nan")
+    valid: bool = False
+    warnings: List[str] = dataclasses.field(default_factory=list)
+    wall_seconds: float = float("nan")
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        channels = self.__dict__.get("channels", {})
+        if name in channels:
+            return channels[name]
+        raise AttributeError(f"{type(self).__name__} has no attribute or output channel {name!r}")
+
+    def __dir__(self):
+        return list(super().__dir__()) + list(self.__dict__.get("channels", {}))
+
+
+def _run(d: Optional[dict]) -> Optional[Run]:
+    if d is None:
+        return None
+    d = dict(d)
+    d.pop("message", None)
+    return Run(**d)
+
+
+@dataclasses.dataclass(repr=False)
+class OptimizeResult(_Repr):
+    """The study (``rfekit optimize``): the optimum on the reduced model and its replay.
+
+    ``decision`` is the full nodal decision of the optimum, ``drives[name]`` its drive functions
+    (callables of t in s, also on numpy arrays) and ``drive_arrays(t)`` their values;
+    ``verification`` the replay on the full model (None with verify=False).
+    """
+
+    objective_name: str
+    initial_objective: float
+    objective: float
+    feasible: bool
+    constraints: Dict[str, Dict[str, Any]]
+    verification: Optional[Run]
+    relative_difference: float
+    decision: np.ndarray
+    variable_names: List[str]
+    drives: Dict[str, DriveFunction]
+    method: str
+    variant: str
+    evaluations: int
+    summary: Dict[str, Any]
+    initial: Run = dataclasses.field(repr=False)
+    optimal: Run = dataclasses.field(repr=False)
+    rigid_optimal: Optional[Run] = dataclasses.field(repr=False, default=None)
+    drive_csv: str = dataclasses.field(repr=False, default="")
+    wall_seconds: float = float("nan")
+
+    def drive_arrays(self, t: np.ndarray) -> Dict[str, np.ndarray]:
+        """Every drive's values at the times ``t`` (s), in its channel's unit."""
+        t = np.asarray(t, dtype=float)
+        return {name: f(t) for name, f in self.drives.items()}
+
+    def write_drive_csv(self, path: PathLike) -> None:
+        """drive.csv of the optimum (as ``rfekit optimize`` writes it; ``verify`` reads it)."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.drive_csv)
+
+
+def simulate(model: Optional[Model] = None, *, boom: str = "modal", modes: Optional[int] = None,
+             drive: Optional[PathLike] = None, dt: Optional[float] = None, variant: str = "",
+             elements: Optional[int] = None, integrator: str = "default") -> Run:
+    """One simulation (``rfekit simulate``): the model's initial drive, or a drive CSV.
+
+    boom: 'rigid', 'modal' (``modes`` m, default 3; 0 = rigid) or 'full'; dt: the RK4 step in s
+    (default: the model's integration.dt); integrator: 'default' (RK4 for reduced forms, CVODE
+    for the full one), 'rk4', 'dopri5' or 'cvode'.
+    """
+    d = _rfekit.simulate(model if model is not None else default_model(), boom, modes, elements,
+                         variant, os.fspath(drive) if drive is not None else "", dt, integrator,
+                         "simulate")
+    return _run(d)
+
+
+def verify(model: Optional[Model] = None, drive: Union[PathLike, OptimizeResult, None] = None, *,
+           elements: Optional[int] = None, variant: str = "") -> Run:
+    """A drive replayed on the full model (``rfekit verify``): a drive CSV, or an optimisation's
+    optimum (its decision, on the model's nodes)."""
+    model = model if model is not None else default_model()
+    if drive is None:
+        raise ValueError("verify: a drive is required (a drive CSV path or an OptimizeResult)")
+    if isinstance(drive, OptimizeResult):
+        return _run(_rfekit.verify_decision(model, variant or drive.variant, drive.decision, elements))
+    d = _rfekit.simulate(model, "full", None, elements, variant, os.fspath(drive), None, "default",
+                         "verify")
+    return _run(d)
+
+
+def optimize(model: Optional[Model] = None, *, method: str = "", starts: int = 1, seed: int = 1,
+             threads: int = 1, max_evaluations: Optional[int] = None, variant: str = "",
+             boom: str = "modal", modes: Optional[int] = None, initial_step: float = 0.1,
+             penalty_weight: float = 100.0, elements: Optional[int] = None,
+             drive: Optional[PathLike] = None, rigid: bool = True,
+             verify: bool = True) -> OptimizeResult:
+    """The study (``rfekit optimize``): optimise the drive on the reduced model (boom 'modal'
+    with ``modes`` m, default 3, or 'rigid'), replay the optimum on the full model (``verify``),
+    and, with ``rigid``, also optimise on the rigid boom (the paper's curve II).
+
+    method: one of method_names() ('' = the crane's suggestion); max_evaluations: the budget per
+    start (None = the crane's suggestion); results do not depend on ``threads``.
+    """
+    d = _rfekit.optimize(model if model is not None else default_model(), variant, boom, modes,
+                         method, starts, seed, threads, max_evaluations, initial_step,
+                         penalty_weight, elements, os.fspath(drive) if drive is not None else "",
+                         rigid, verify)
+    optimal = _run(d["optimal"])
+    return OptimizeResult(
+        objective_name=optimal.objective_name,
+        initial_objective=d["initial"]["objective"],
+        objective=optimal.objective,
+        feasible=optimal.feasible,
+        constraints=optimal.constraints,
+        verification=_run(d["verification"]),
+        relative_difference=d["relative_difference"],
+        decision=d["decision"],
+        variable_names=list(d["variable_names"]),
+        drives=optimal.drives,
+        method=d["method"],
+        variant=d["variant"],
+        evaluations=d["evaluations"],
+        summary=d["summary"],
+        initial=_run(d["initial"]),
+        optimal=optimal,
+        rigid_optimal=_run(d["rigid_optimal"]),
+        drive_csv=d["drive_csv"],
+        wall_seconds=d["wall_seconds"],
+    )
