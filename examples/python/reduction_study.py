@@ -14,7 +14,7 @@ out.mkdir(parents=True, exist_ok=True)
 full = rfekit.simulate(model, boom="full")
 fig, ax = plt.subplots(figsize=(8, 4.5))
 for m in range(7):
-    run = rfekit.simulate(model, modes=m)
+    run = rfekit.simulate(model, modes=m, integrator="cvode")  # RK4 at 1 ms is unstable for m >= 5
     difference = run.rope_force - np.interp(run.t, full.t, full.rope_force)
     ax.plot(run.t, difference / 1e3, label=f"m = {m}: max |dS| = {np.abs(difference).max() / 1e3:.2f} kN")
 ax.set(xlabel="t [s]", ylabel="S(m) - S(full) [kN]", title=f"Rope force, reduced minus full ({full.model})")

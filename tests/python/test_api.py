@@ -11,6 +11,15 @@ import rfekit
 from conftest import ONSHORE, read_json, run_cli
 
 
+def without_wall_times(value):
+    """A summary without its wall times (the only numbers that differ from run to run)."""
+    if isinstance(value, dict):
+        return {k: without_wall_times(v) for k, v in value.items() if k != "wall_seconds"}
+    if isinstance(value, list):
+        return [without_wall_times(v) for v in value]
+    return value
+
+
 def trajectory_csv(path):
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
@@ -62,7 +71,7 @@ def test_simulate_arrays_have_the_documented_shapes_and_units():
     n = run.t.shape
     assert run.t.ndim == 1 and n[0] > 100
     assert np.all(np.diff(run.t) > 0)
-    assert set(run.channels) >= {"rope_force", "alpha", "phi", "y_load", "y_deck"}
+    assert set(run.channels) >= {"rope_force", "alpha", "phi", "y_N", "y_d"}
     for name, values in run.channels.items():
         assert values.shape == n, name
         assert name in run.units
@@ -130,7 +139,7 @@ def test_optimize_equals_the_cli(tmp_path):
     for key in ("objective_initial", "objective_optimal", "decision", "verification",
                 "constraints", "evaluations", "feasible"):
         if key in cli:
-            assert result.summary[key] == cli[key], key
+            assert without_wall_times(result.summary[key]) == without_wall_times(cli[key]), key
     assert result.rigid_optimal is None
     # The optimum's drive: the function drive.csv describes; verify replays it on the full model.
     with open(tmp_path / "drive.csv", encoding="utf-8") as f:

@@ -37,7 +37,7 @@ def test_a_missing_file(tmp_path):
     message, code = cli_error("simulate", missing, "--out", tmp_path / "out")
     with pytest.raises(ValueError) as error:
         rfekit.load_model(str(missing))
-    assert str(error.value) == message and "cannot open" in message
+    assert str(error.value) == message and "expected a readable file" in message
 
 
 def test_model_set_checks_the_value_like_a_model_file():
@@ -52,7 +52,7 @@ def test_model_set_checks_the_value_like_a_model_file():
     model.set("load.mass", 6000.0)
     assert model.source.endswith("[load.mass = 6000.0]")
     # A key that does not exist: the model file's unknown-key message with its hint.
-    with pytest.raises(ValueError, match=r"load\.mas.*did you mean 'mass'"):
+    with pytest.raises(ValueError, match=r"(?s)key 'load\.mas'.*did you mean 'mass'"):
         model.set("load.mas", 1.0)
     with pytest.raises(TypeError):
         model.set("load.mass", [1.0])
