@@ -19,8 +19,7 @@ endforeach()
 set_target_properties(rfekit_options PROPERTIES EXPORT_NAME options)
 install(TARGETS ${rfekit_installed_libraries} rfekit_options EXPORT rfekitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
-        INCLUDES DESTINATION ${RFEKIT_INSTALL_INCLUDEDIR})
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
 install(TARGETS rfekit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 
 # Headers: every installed module's *.h under include/rfekit/<module path> (the paths the

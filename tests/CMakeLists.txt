@@ -54,6 +54,7 @@ add_test(NAME consumer.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DRFEKIT=$<TARGET_FILE:rfekit> -DGENERATOR=${CMAKE_GENERATOR}
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 "-DPYTHON=$<$<BOOL:${RFEKIT_BUILD_PYTHON}>:${Python3_EXECUTABLE}>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer_slow TIMEOUT 600)
 
