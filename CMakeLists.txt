@@ -39,7 +39,7 @@ find_package(Threads REQUIRED)
 # Python (tools/python): Debian's interpreter, whose site-packages hold Debian's numpy and pytest,
 # even when another python3 (pyenv, a virtualenv) comes first on PATH; -DPython3_EXECUTABLE=...
 # picks another one.
-if(NOT DEFINED Python3_EXECUTABLE AND NOT DEFINED CACHE{Python3_EXECUTABLE} AND EXISTS /usr/bin/python3)
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the rfekit module")
 endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)

@@ -1,4 +1,4 @@
-# `cmake --install build/release [--prefix DIR]` (docs/building.md, "Installing"): the `rfekit`
+# `cmake --install build/release [--prefix DIR]` (docs/python.md, "The C++ package"): the `rfekit`
 # command, the libraries with their headers, the CMake package rfekit (find_package(rfekit) ->
 # rfekit::rfe, rfekit::modal, rfekit::crane, rfekit::optim, rfekit::study, rfekit::io) and, when
 # built, the Python module (tools/python/CMakeLists.txt installs it). Components: runtime (the
