@@ -98,7 +98,7 @@ void RunInterruptibly(std::atomic<bool>* stop, Work work) {
   if (error) std::rethrow_exception(error);
 }
 
-// A Python list of floats as numpy.
+// A vector as a new numpy array (a copy: the result outlives the run that made it).
 py::array_t<double> Array(const std::vector<double>& values) {
   py::array_t<double> a(static_cast<py::ssize_t>(values.size()));
   std::copy(values.begin(), values.end(), a.mutable_data());
