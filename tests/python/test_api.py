@@ -153,6 +153,20 @@ def test_optimize_equals_the_cli(tmp_path):
     arrays = result.drive_arrays(t)
     assert set(arrays) == {"torque"} and arrays["torque"].shape == (11,)
     assert "OptimizeResult(" in repr(result)
+    assert result.checks_passed and result.summary["checks"] == cli["checks"]
+
+
+def test_failed_checks_are_reported_as_the_cli_does(tmp_path):
+    # The CLI's exit code 3 case: an agreement tolerance no replay meets.
+    budget = ["--max-evaluations", 30, "--threads", 1, "--no-rigid", "--verify-tolerance", 1e-6]
+    proc = run_cli("optimize", ONSHORE, *budget, "--quiet", "--out", tmp_path, check=False)
+    assert proc.returncode == 3, proc.stderr
+    cli = read_json(tmp_path / "summary.json")
+    result = rfekit.optimize(rfekit.load_model(ONSHORE), max_evaluations=30, threads=1,
+                             rigid=False, verify_tolerance=1e-8)
+    assert not result.checks_passed
+    assert [c["check"] for c in result.failed_checks] == ["verification_agreement"]
+    assert result.failed_checks == cli["checks"]["failed"]
 
 
 def test_optimize_does_not_depend_on_threads():

@@ -398,7 +398,7 @@ py::dict Optimize(const Model& model, const std::string& variant, const std::str
                   std::optional<int> modes, const std::string& method, int starts,
                   std::uint64_t seed, int threads, std::optional<int> max_evaluations,
                   double initial_step, double penalty_weight, std::optional<int> elements,
-                  const std::string& drive, bool rigid, bool verify) {
+                  const std::string& drive, bool rigid, bool verify, double verify_tolerance) {
   const crane::CraneDefinition& crane = *model.loaded.crane;
   const crane::ModelOptions form = FormOf(crane, boom, modes, elements, /*allow_full=*/false);
   study::StudyOptions options;
@@ -420,6 +420,7 @@ py::dict Optimize(const Model& model, const std::string& variant, const std::str
   options.problem.penalty_weight = penalty_weight;
   options.optimise_rigid_too = rigid;
   options.verify = verify;
+  options.verify_tolerance = verify_tolerance;
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   study::Study problem{model.loaded.crane.get(), std::nullopt};
@@ -550,7 +551,7 @@ PYBIND11_MODULE(_rfekit, m) {
         py::arg("modes"), py::arg("method"), py::arg("starts"), py::arg("seed"),
         py::arg("threads"), py::arg("max_evaluations"), py::arg("initial_step"),
         py::arg("penalty_weight"), py::arg("elements"), py::arg("drive"), py::arg("rigid"),
-        py::arg("verify"));
+        py::arg("verify"), py::arg("verify_tolerance"));
   m.def("method_names", &rfekit::optim::MinimizerNames);
   m.attr("built_in_source") = std::string(rfekit::io::kBuiltinSourceName);
 }

@@ -160,7 +160,11 @@ class OptimizeResult(_Repr):
 
     ``decision`` is the full nodal decision of the optimum, ``drives[name]`` its drive functions
     (callables of t in s, also on numpy arrays) and ``drive_arrays(t)`` their values;
-    ``verification`` the replay on the full model (None with verify=False).
+    ``verification`` the replay on the full model (None with verify=False). ``failed_checks``
+    lists the checks the result fails (``optimum_feasible``, ``verification_feasible``,
+    ``verification_agreement``: each a dict with ``check``, ``message`` and ``cause``); where the
+    command line exits with code 3, ``checks_passed`` is False: do not use such a result as an
+    optimum.
     """
 
     objective_name: str
@@ -182,6 +186,12 @@ class OptimizeResult(_Repr):
     rigid_optimal: Optional[Run] = dataclasses.field(repr=False, default=None)
     drive_csv: str = dataclasses.field(repr=False, default="")
     wall_seconds: float = float("nan")
+    failed_checks: List[Dict[str, str]] = dataclasses.field(default_factory=list)
+
+    @property
+    def checks_passed(self) -> bool:
+        """True when every check passed (the command line's exit code 0, not 3)."""
+        return not self.failed_checks
 
     def drive_arrays(self, t: np.ndarray) -> Dict[str, np.ndarray]:
         """Every drive's values at the times ``t`` (s), in its channel's unit."""
@@ -228,18 +238,20 @@ def optimize(model: Optional[Model] = None, *, method: str = "", starts: int = 1
              boom: str = "modal", modes: Optional[int] = None, initial_step: float = 0.1,
              penalty_weight: float = 100.0, elements: Optional[int] = None,
              drive: Optional[PathLike] = None, rigid: bool = True,
-             verify: bool = True) -> OptimizeResult:
+             verify: bool = True, verify_tolerance: float = 0.05) -> OptimizeResult:
     """The study (``rfekit optimize``): optimise the drive on the reduced model (boom 'modal'
     with ``modes`` m, default 3, or 'rigid'), replay the optimum on the full model (``verify``),
     and, with ``rigid``, also optimise on the rigid boom (the paper's curve II).
 
     method: one of method_names() ('' = the crane's suggestion); max_evaluations: the budget per
-    start (None = the crane's suggestion); results do not depend on ``threads``.
+    start (None = the crane's suggestion); results do not depend on ``threads``;
+    verify_tolerance: the relative difference of the objective between the reduced and the full
+    model that passes the verification_agreement check (0.05 = the CLI's default 5 %).
     """
     d = _rfekit.optimize(model if model is not None else default_model(), variant, boom, modes,
                          method, starts, seed, threads, max_evaluations, initial_step,
                          penalty_weight, elements, os.fspath(drive) if drive is not None else "",
-                         rigid, verify)
+                         rigid, verify, verify_tolerance)
     optimal = _run(d["optimal"])
     return OptimizeResult(
         objective_name=optimal.objective_name,
@@ -261,4 +273,5 @@ def optimize(model: Optional[Model] = None, *, method: str = "", starts: int = 1
         rigid_optimal=_run(d["rigid_optimal"]),
         drive_csv=d["drive_csv"],
         wall_seconds=d["wall_seconds"],
+        failed_checks=[dict(c) for c in d["summary"]["checks"]["failed"]],
     )
