@@ -4,12 +4,14 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "optim/uniform_layout.h"
 #include "tools/io/drive_input.h"
 #include "tools/io/input_error.h"
 
@@ -252,6 +254,25 @@ TEST(DriveCsv, SeveralChannelsInAnyOrderMayLeaveCellsEmpty) {
   // With one channel an empty cell is an error (no node would be a gap in the only drive).
   EXPECT_THAT(What([] { (void)ReadDriveCsvFromString("t,a\n0,1\n1,\n", "d.csv", {"a"}); }),
               HasSubstr("d.csv:3:3: error: expected a finite number in column a, found an empty cell"));
+}
+
+// A drive outside its channel's bounds (a torque 100 times too large: another unit) is warned
+// about at the row of its farthest value, per channel; a drive within them is not.
+TEST(DriveCsv, DriveBoundWarningsNameTheRowTheValueAndTheBounds) {
+  optim::UniformLayout layout;
+  layout.t_end = 2.0;
+  layout.intervals = 2;
+  optim::DriveParameterisation p;
+  p.AddChannel({"a", "m_N g r_b", std::make_shared<optim::UniformLayout>(layout), 0.0, 1.8});
+  p.AddChannel({"b", "rad/s^2", std::make_shared<optim::UniformLayout>(layout), -4.0, 4.0});
+  const DriveCsv d = ReadDriveCsvFromString("t,a,b\n0,0.5,-1\n1,180,-5\n2,90,1\n", "d.csv", {"a", "b"});
+  const auto w = DriveBoundWarnings(d, p);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], "d.csv:3: warning: drive 'a' reaches 180 m_N g r_b at t = 1 s, outside its "
+                  "bounds [0, 1.8] m_N g r_b in the model (is the drive in another unit?)");
+  EXPECT_THAT(w[1], HasSubstr("d.csv:3: warning: drive 'b' reaches -5 rad/s^2 at t = 1 s"));
+  const DriveCsv ok = ReadDriveCsvFromString("t,a,b\n0,0,-4\n1,1.8,4\n2,1,0\n", "d.csv", {"a", "b"});
+  EXPECT_TRUE(DriveBoundWarnings(ok, p).empty());
 }
 
 TEST(DriveCsv, KindAndVariantLinesBeforeTheHeaderAreRead) {

@@ -45,6 +45,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using crane::onshore::OnshoreCrane;
 using crane::onshore::OnshoreCraneParams;
+using ::testing::HasSubstr;
 using rfekit::testing::RunRfekit;
 
 rfe::BeamSpec UnitBeam(int n) {  // L = rho A = EI = 1 (check values of docs/rfe-model.md sec. 10)
@@ -441,6 +442,29 @@ TEST(ReductionCommand, ToleranceOptionReplacesTheKindsTolerances) {
     if (within && first_within < 0) first_within = m;
   }
   EXPECT_EQ(j["recommended_modes"], first_within);
+  std::filesystem::remove_all(out);
+}
+
+// A tolerance no m meets: no recommendation, and advice naming the row that came closest with
+// its worst output's error against the tolerance (read back from reduction.json).
+TEST(ReductionCommand, NoRecommendationComesWithAdvice) {
+  const auto out = TempDir("reduction_advice");
+  const auto r = RunRfekit("reduction --modes-max 1 --elements 4 --tolerance y_N=1e-12 --out '" +
+                           out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = ReadJson(out / "reduction.json");
+  EXPECT_TRUE(j["recommended_modes"].is_null());
+  int closest = 0;
+  for (int m = 0; m <= 1; ++m) {
+    if (j["models"][m]["errors"]["y_N"]["max"].get<double>() <
+        j["models"][closest]["errors"]["y_N"]["max"].get<double>()) {
+      closest = m;
+    }
+  }
+  EXPECT_THAT(r.output, HasSubstr("no m up to 1 meets the tolerances. The closest is m = " +
+                                  std::to_string(closest) + ": y_N is off by "));
+  EXPECT_THAT(r.output, HasSubstr("against a tolerance of 1e-12"));
+  EXPECT_THAT(r.output, HasSubstr("Try a larger --modes-max"));
   std::filesystem::remove_all(out);
 }
 

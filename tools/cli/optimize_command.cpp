@@ -113,6 +113,10 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   auto stage_start = std::chrono::steady_clock::now();
   study.progress = [&](const std::string& stage, int evaluations, double best) {
     const auto now = std::chrono::steady_clock::now();
+    if (evaluations < 0) {  // a stage without evaluations: the replay on the full model
+      progress.Update(stage + " ...", true);
+      return;
+    }
     if (stage != stage_name) {
       stage_name = stage;
       stage_start = now;

@@ -70,8 +70,10 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   const auto start = std::chrono::steady_clock::now();
   const auto model = crane.Build(form);
   const crane::DriveProblem problem = crane.Problem(*model);
+  std::vector<std::string> drive_warnings;
   std::vector<optim::DriveFunction> drives =
-      io::SimulationDrives(crane, problem, form.variant, drive_file);
+      io::SimulationDrives(crane, problem, form.variant, drive_file, &drive_warnings);
+  for (const auto& w : drive_warnings) std::fprintf(stderr, "%s\n", w.c_str());
   const std::string drive_source =
       parsed.Has("drive") ? parsed.Text("drive") : "initial drive of the model";
   // An RK4 step above the stability limit of the model's highest frequency is reported before
@@ -109,7 +111,13 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   }
 
   // A failed run writes nothing: earlier results in --out stay intact.
-  if (!run.result.ok) throw RunError("simulation failed: " + run.result.integration.message);
+  if (!run.result.ok) {
+    throw RunError("simulation failed: " + run.result.integration.message +
+                   (drive_warnings.empty()
+                        ? std::string()
+                        : "\n  likely cause: the drive leaves its channel's bounds (the warning "
+                          "above): is it in the channel's unit?"));
+  }
   const std::filesystem::path out = parsed.Text("out");
   io::WriteFileAtomically(out / "trajectory.csv", io::TrajectoryCsv(run.trajectory));
   io::WriteJsonAtomically(out / "summary.json", summary);

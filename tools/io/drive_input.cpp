@@ -86,12 +86,42 @@ std::string SimulationVariant(const crane::CraneDefinition& crane, const std::st
 std::vector<optim::DriveFunction> SimulationDrives(const crane::CraneDefinition& crane,
                                                    const crane::DriveProblem& problem,
                                                    const std::string& variant,
-                                                   const std::filesystem::path& drive) {
+                                                   const std::filesystem::path& drive,
+                                                   std::vector<std::string>* warnings) {
   if (drive.empty()) return problem.parameterisation.Build(problem.initial_decision);
   const DriveCsv csv =
       ReadDriveCsv(drive, ChannelNames(problem.parameterisation), crane.Kind(), variant);
   CheckCoversLayouts(csv, problem.parameterisation);
+  if (warnings != nullptr) *warnings = DriveBoundWarnings(csv, problem.parameterisation);
   return DrivesFromCsv(csv, problem.parameterisation);
+}
+
+std::vector<std::string> DriveBoundWarnings(const DriveCsv& csv,
+                                            const optim::DriveParameterisation& p) {
+  std::vector<std::string> out;
+  for (int k = 0; k < p.ChannelCount() && k < static_cast<int>(csv.columns.size()); ++k) {
+    const auto& channel = p.channel(k);
+    const double range = channel.upper - channel.lower;
+    double worst = 0.0;  // distance outside the bounds
+    std::size_t row = 0;
+    for (std::size_t i = 0; i < csv.columns[k].value.size(); ++i) {
+      const double v = csv.columns[k].value[i];
+      if (std::isnan(v)) continue;
+      const double outside = std::max(v - channel.upper, channel.lower - v);
+      if (outside > worst) {
+        worst = outside;
+        row = i;
+      }
+    }
+    if (!(worst > 1e-6 * range)) continue;
+    const std::string unit = channel.unit.empty() || channel.unit == "-" ? "" : " " + channel.unit;
+    out.push_back(csv.source + ":" + std::to_string(csv.line[row]) + ": warning: drive '" +
+                  channel.name + "' reaches " + FormatNumber(csv.columns[k].value[row], 4) +
+                  unit + " at t = " + FormatNumber(csv.t[row], 4) + " s, outside its bounds [" +
+                  FormatNumber(channel.lower, 4) + ", " + FormatNumber(channel.upper, 4) + "]" +
+                  unit + " in the model (is the drive in another unit?)");
+  }
+  return out;
 }
 
 }  // namespace rfekit::io

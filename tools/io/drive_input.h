@@ -46,10 +46,19 @@ std::string SimulationVariant(const crane::CraneDefinition& crane, const std::st
 // The drive functions a simulation of `problem` (crane.Problem(model) of a model built in
 // `variant`) runs: those of the drive CSV at `drive`, checked for the crane's kind, the variant
 // and the layouts' spans; the problem's initial drive when `drive` is empty. Throws InputError
-// for a bad file.
+// for a bad file. `warnings` (optional) receives DriveBoundWarnings of the file.
 std::vector<optim::DriveFunction> SimulationDrives(const crane::CraneDefinition& crane,
                                                    const crane::DriveProblem& problem,
                                                    const std::string& variant,
-                                                   const std::filesystem::path& drive);
+                                                   const std::filesystem::path& drive,
+                                                   std::vector<std::string>* warnings = nullptr);
+
+// One warning per channel whose values in `csv` leave the channel's bounds in `p` (by more than
+// 1e-6 of its range), at the row of the farthest value: "drive.csv:5: warning: drive 'torque'
+// reaches 180 m_N g r_b at t = 3 s, outside its bounds [0, 1.8] m_N g r_b in the model (is the
+// drive in another unit?)". A drive may leave the optimiser's bounds on purpose; usually it is
+// in the wrong unit, and the run then diverges or hits a solver failure.
+std::vector<std::string> DriveBoundWarnings(const DriveCsv& csv,
+                                            const optim::DriveParameterisation& p);
 
 }  // namespace rfekit::io

@@ -18,10 +18,33 @@ namespace {
 std::string Quote(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
+    if (c == '\n') {  // a line break: gnuplot's escape in a double-quoted string
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
   return out + "\"";
+}
+
+// `text` broken at spaces into lines of at most `width` characters, joined by gnuplot's "\n"
+// (inside a double-quoted string): long titles are not cut off at the frame.
+std::string Wrapped(const std::string& text, std::size_t width) {
+  std::string out, line;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(start, end - start);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    start = end + 1;
+  }
+  return out + line;
 }
 
 }  // namespace
@@ -35,9 +58,13 @@ std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png
   s << "set terminal pngcairo size " << spec.width << "," << spec.height
     << " enhanced font 'Sans,11'\n";
   s << "set output " << Quote(png.string()) << "\n";
-  s << "set title " << Quote(spec.title) << "\n";
-  s << "set xlabel " << Quote(spec.x_label) << "\nset ylabel " << Quote(spec.y_label) << "\n";
-  s << "set grid\nset key outside right top\n";
+  // Text is plain (noenhanced): labels such as "dl / dl_stat" hold underscores. The legend goes
+  // under the plot, so that it neither narrows the plot nor covers its curves.
+  const std::size_t title_width = static_cast<std::size_t>(spec.width / 9);
+  s << "set title " << Quote(Wrapped(spec.title, title_width)) << " noenhanced\n";
+  s << "set xlabel " << Quote(spec.x_label) << " noenhanced\nset ylabel " << Quote(spec.y_label)
+    << " noenhanced\n";
+  s << "set grid\nset key outside below center horizontal maxrows 2\n";
   if (spec.log_x) s << "set logscale x\n";
   if (spec.log_y) s << "set logscale y\n";
   for (size_t i = 0; i < spec.series.size(); ++i) {

@@ -5,12 +5,73 @@
 #include <limits>
 #include <sstream>
 
+#include "tools/io/input_error.h"
 #include "tools/io/output.h"
 #include "tools/io/plot.h"
 #include "tools/io/report.h"
 
 namespace rfekit::io {
 namespace {
+
+// Why no m met the tolerances, and what to try: the row that came closest (the largest ratio of
+// error to tolerance over the compared outputs, smallest over the rows), its worst output, and
+// the rows that failed to run.
+std::string NoRecommendationAdvice(const study::ReductionResult& r) {
+  int best = -1;
+  double best_ratio = std::numeric_limits<double>::infinity();
+  std::string best_channel;
+  double best_error = 0.0, best_tolerance = 0.0;
+  std::vector<int> failed;
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const auto& row = r.rows[k];
+    if (!row.run.ok) {
+      failed.push_back(row.modes);
+      continue;
+    }
+    double worst = 0.0;
+    std::string channel;
+    double error = 0.0, tolerance = 0.0;
+    for (std::size_t i = 0; i < row.errors.size() && i < r.compared.size(); ++i) {
+      const auto& c = r.compared[i];
+      double tol = std::numeric_limits<double>::infinity();
+      if (!std::isnan(c.tolerance)) tol = std::min(tol, c.tolerance);
+      if (!std::isnan(c.range_fraction)) tol = std::min(tol, c.range_fraction * r.ranges[i]);
+      if (!std::isfinite(tol) || !(tol > 0.0)) continue;
+      const double ratio = row.errors[i].max / tol;
+      if (ratio > worst) {
+        worst = ratio;
+        channel = c.channel;
+        error = row.errors[i].max;
+        tolerance = tol;
+      }
+    }
+    if (!channel.empty() && worst < best_ratio) {
+      best_ratio = worst;
+      best = row.modes;
+      best_channel = channel;
+      best_error = error;
+      best_tolerance = tolerance;
+    }
+  }
+  std::string advice;
+  if (best >= 0) {
+    advice = "The closest is m = " + std::to_string(best) + ": " + best_channel + " is off by " +
+             FormatNumber(best_error, 3) + " against a tolerance of " +
+             FormatNumber(best_tolerance, 3) + " (" + FormatNumber(best_ratio, 3) +
+             " times it).";
+  }
+  if (!failed.empty()) {
+    std::string list;
+    for (const int m : failed) list += (list.empty() ? "" : ", ") + std::to_string(m);
+    advice += std::string(advice.empty() ? "" : " ") + "m = " + list +
+              " did not run to the end (see the warnings: often RK4 above its stability "
+              "limit for the higher modes).";
+  }
+  advice += std::string(advice.empty() ? "" : " ") +
+            "Try a larger --modes-max, more --elements for the full model, or looser "
+            "--tolerance CHANNEL=VALUE if that accuracy is enough for the study.";
+  return advice;
+}
 
 using nlohmann::json;
 using study::ReductionResult;
@@ -163,7 +224,7 @@ Report MakeReport(const ReductionResult& r, const std::string& model, const std:
                  ": the smallest m with every compared output within its tolerance: " +
                  ToleranceText(r) + "."
            : std::string("No m up to ") + std::to_string(r.rows.empty() ? 0 : r.rows.back().modes) +
-                 " meets the tolerances (" + ToleranceText(r) + ").") +
+                 " meets the tolerances (" + ToleranceText(r) + "). " + NoRecommendationAdvice(r)) +
       "\n\nThe reference is the full RFE model (" + std::to_string(r.full.dof) + " dof, " +
       r.full.integrator + "): objective " + Fixed(r.full.objective, "%.5f") + ", run " +
       Fixed(1e3 * r.full.run_seconds, "%.1f") + " ms, " + Fixed(r.full.rhs_ns, "%.0f") +
@@ -326,7 +387,7 @@ std::string ReductionTable(const ReductionResult& r) {
     out += "recommended m = " + std::to_string(r.recommended_modes) + "\n";
   } else {
     out += "no m up to " + std::to_string(r.rows.empty() ? 0 : r.rows.back().modes) +
-           " meets the tolerances\n";
+           " meets the tolerances. " + NoRecommendationAdvice(r) + "\n";
   }
   return out;
 }

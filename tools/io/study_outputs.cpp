@@ -295,7 +295,9 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
     return "replayed on " + run.model;
   };
   const auto style = [](const study::StudyRun& run) {
-    return run.name == "verification" ? std::string("lines lw 2 dt 2") : std::string("lines lw 2");
+    // The replay often lies exactly on curve III: dashed with open circles so both stay visible.
+    return run.name == "verification" ? std::string("linespoints lw 2 dt 2 pt 6 ps 0.8 pi -40")
+                                      : std::string("lines lw 2");
   };
   const double t0 = m.optimal.trajectory.empty() ? 0.0 : m.optimal.trajectory.time(0);
   const double t1 = m.optimal.trajectory.empty() ? criteria.t_end

@@ -232,6 +232,11 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
     const std::unique_ptr<crane::CraneModel> full = definition.Build(full_options);
     r.full_dof = full->Dof();
     r.full_elements = full->Elements();
+    if (options.progress) {
+      options.progress("replaying the optimum on " + full->Name() + " (" +
+                           std::to_string(full->Dof()) + " dof)",
+                       -1, std::numeric_limits<double>::quiet_NaN());
+    }
     r.verification = SimulateDecision(problem, *full, optimum, FullModelSimulation(sim),
                                       "verification", record);
     r.verify_seconds = SecondsSince(verify_start);

@@ -52,7 +52,8 @@ struct StudyOptions {
   double verify_tolerance = kDefaultVerifyTolerance;
   bool optimise_rigid_too = true;  // Solve: also optimise on m = 0 (the paper's curve II)
   ProblemOptions problem;          // penalty weight, integrator of the candidates
-  // Progress (called serialised): stage name, evaluations so far, best penalised value.
+  // Progress (called serialised): stage name, evaluations so far, best penalised value; a stage
+  // without evaluations (the replay on the full model) is announced once with evaluations -1.
   std::function<void(const std::string& stage, int evaluations, double best)> progress;
   // Cancellation (Ctrl-C in the Python API): when it reads true, the simulation in flight ends
   // at its next step, the optimisers return after the candidates in flight, and the result says
