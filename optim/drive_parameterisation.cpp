@@ -177,7 +177,7 @@ Eigen::VectorXd DriveParameterisation::ChannelRow(
 void DriveParameterisation::Expand(const Eigen::Ref<const Eigen::VectorXd>& free,
                                    Eigen::Ref<Eigen::VectorXd> full) const {
   if (free.size() != FreeSize() || full.size() != full_size_) {
-    throw std::invalid_argument("DriveParameterisation::Expand: sizes " +
+    throw std::logic_error("DriveParameterisation::Expand: sizes " +
                                 std::to_string(free.size()) + " -> " + std::to_string(full.size()) +
                                 ", expected FreeSize() = " + std::to_string(FreeSize()) +
                                 " -> FullSize() = " + std::to_string(full_size_));
@@ -307,7 +307,7 @@ void DriveParameterisation::Build(const Eigen::Ref<const Eigen::VectorXd>& full,
   CheckFull(full, "Build");
   if (static_cast<int>(drives.size()) != ChannelCount() ||
       static_cast<int>(workspace->layouts.size()) != ChannelCount()) {
-    throw std::invalid_argument("DriveParameterisation::Build: " + std::to_string(drives.size()) +
+    throw std::logic_error("DriveParameterisation::Build: " + std::to_string(drives.size()) +
                                 " drives and " + std::to_string(workspace->layouts.size()) +
                                 " layout workspaces for " + std::to_string(ChannelCount()) +
                                 " channels (make the workspace with MakeWorkspace)");

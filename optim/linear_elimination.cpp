@@ -26,7 +26,7 @@ void CheckPivot(const Eigen::Ref<const Eigen::VectorXd>& c, int k) {
 double SolveEliminatedEntry(const Eigen::Ref<const Eigen::VectorXd>& c, double rhs,
                             const Eigen::Ref<const Eigen::VectorXd>& x, int k) {
   CheckPivot(c, k);
-  if (x.size() != c.size()) throw std::invalid_argument("SolveEliminatedEntry: x and c differ in size");
+  if (x.size() != c.size()) throw std::logic_error("SolveEliminatedEntry: x and c differ in size");
   double sum = 0.0;
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     if (i != k) sum += c[i] * x[i];
@@ -42,7 +42,7 @@ LinearElimination::LinearElimination(Eigen::VectorXd c, double rhs, int index)
 void LinearElimination::Expand(const Eigen::Ref<const Eigen::VectorXd>& reduced,
                                Eigen::Ref<Eigen::VectorXd> full) const {
   if (reduced.size() != ReducedSize() || full.size() != FullSize()) {
-    throw std::invalid_argument("LinearElimination::Expand: sizes " + std::to_string(reduced.size()) + " -> " +
+    throw std::logic_error("LinearElimination::Expand: sizes " + std::to_string(reduced.size()) + " -> " +
                                 std::to_string(full.size()) + ", expected " + std::to_string(ReducedSize()) +
                                 " -> " + std::to_string(FullSize()));
   }
@@ -62,7 +62,7 @@ Eigen::VectorXd LinearElimination::Expand(const Eigen::Ref<const Eigen::VectorXd
 }
 
 Eigen::VectorXd LinearElimination::Reduce(const Eigen::Ref<const Eigen::VectorXd>& full) const {
-  if (full.size() != FullSize()) throw std::invalid_argument("LinearElimination::Reduce: wrong size");
+  if (full.size() != FullSize()) throw std::logic_error("LinearElimination::Reduce: wrong size");
   Eigen::VectorXd reduced(ReducedSize());
   for (int i = 0, r = 0; i < FullSize(); ++i) {
     if (i != index_) reduced[r++] = full[i];

@@ -38,7 +38,7 @@ std::unique_ptr<LayoutWorkspace> ThreePhaseLayout::MakeWorkspace() const {
 }
 
 void ThreePhaseLayout::NodeTimes(Eigen::Ref<Eigen::VectorXd> times) const {
-  if (times.size() != NodeCount()) throw std::invalid_argument("ThreePhaseLayout::NodeTimes: wrong output size");
+  if (times.size() != NodeCount()) throw std::logic_error("ThreePhaseLayout::NodeTimes: wrong output size");
   for (int i = 0; i <= n1; ++i) times[i] = t_a + i * (t_r - t_a) / n1;
   times[n1] = t_r;  // exact, whatever the rounding of the formula
   times[n1 + 1] = t_h;
@@ -72,7 +72,7 @@ Eigen::VectorXd ThreePhaseLayout::DecisionToNodes(const Eigen::Ref<const Eigen::
 
 Eigen::VectorXd ThreePhaseLayout::NodesToDecision(const Eigen::Ref<const Eigen::VectorXd>& nodes) const {
   if (nodes.size() != NodeCount()) {
-    throw std::invalid_argument("ThreePhaseLayout::NodesToDecision: " + std::to_string(nodes.size()) +
+    throw std::logic_error("ThreePhaseLayout::NodesToDecision: " + std::to_string(nodes.size()) +
                                 " nodal values, expected n1 + n2 + 2 = " + std::to_string(NodeCount()));
   }
   constexpr double kSteadyTolerance = 1e-12;  // relative; the two values must be one number

@@ -28,7 +28,7 @@ bool UniformLayout::IsValid(std::string* error) const {
 
 void UniformLayout::NodeTimes(Eigen::Ref<Eigen::VectorXd> times) const {
   if (times.size() != NodeCount())
-    throw std::invalid_argument("UniformLayout::NodeTimes: wrong output size");
+    throw std::logic_error("UniformLayout::NodeTimes: wrong output size");
   for (int i = 0; i < intervals; ++i) times[i] = t_start + i * (t_end - t_start) / intervals;
   times[intervals] = t_end;  // exact, whatever the rounding of the formula
 }
@@ -52,7 +52,7 @@ Eigen::VectorXd UniformLayout::DecisionToNodes(
 Eigen::VectorXd UniformLayout::NodesToDecision(
     const Eigen::Ref<const Eigen::VectorXd>& nodes) const {
   if (nodes.size() != NodeCount()) {
-    throw std::invalid_argument(
+    throw std::logic_error(
         "UniformLayout::NodesToDecision: " + std::to_string(nodes.size()) +
         " nodal values, expected intervals + 1 = " + std::to_string(NodeCount()));
   }

@@ -39,7 +39,7 @@ ConstrainedMechanicalSystem::ConstrainedMechanicalSystem(ConstrainedSystem& syst
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
   if (n_ <= 0 || c_ < 1 || c_ > n_) {
-    throw std::invalid_argument("ConstrainedMechanicalSystem: Dof() = " + std::to_string(n_) +
+    throw std::logic_error("ConstrainedMechanicalSystem: Dof() = " + std::to_string(n_) +
                                 " and ConstraintCount() = " + std::to_string(c_) +
                                 "; expected n > 0 and 1 <= c <= n");
   }

@@ -282,7 +282,7 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
   internal::CheckIntegrateArguments("CvodeIntegrator", system, t0, t_end, x);
   const int n = static_cast<int>(x.size());
   if (options_.atol_vector.size() != 0 && options_.atol_vector.size() != n) {
-    throw std::invalid_argument("CvodeIntegrator::Integrate: CvodeOptions::atol_vector has size " +
+    throw std::logic_error("CvodeIntegrator::Integrate: CvodeOptions::atol_vector has size " +
                                 std::to_string(options_.atol_vector.size()) +
                                 " but the state has size " + std::to_string(n));
   }

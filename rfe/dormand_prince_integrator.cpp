@@ -167,7 +167,7 @@ IntegrationSummary DormandPrinceIntegrator::Integrate(OdeSystem& system, double 
   const int n = static_cast<int>(x.size());
   for (const auto* v : {&options_.rtol_vector, &options_.atol_vector}) {
     if (v->size() != 0 && v->size() != n) {
-      throw std::invalid_argument(
+      throw std::logic_error(
           std::string("DormandPrinceIntegrator::Integrate: DormandPrinceOptions::") +
           (v == &options_.rtol_vector ? "rtol_vector" : "atol_vector") + " has size " +
           std::to_string(v->size()) + " but the state has size " + std::to_string(n));

@@ -15,7 +15,7 @@ std::string MechanicalSystem::CoordinateName(int i) const { return "q[" + std::t
 
 SecondOrderOde::SecondOrderOde(MechanicalSystem& system) : system_(system), n_(system.Dof()) {
   if (n_ <= 0) {
-    throw std::invalid_argument("SecondOrderOde: the mechanical system has Dof() = " +
+    throw std::logic_error("SecondOrderOde: the mechanical system has Dof() = " +
                                 std::to_string(n_) + "; expected > 0");
   }
 }
@@ -38,7 +38,7 @@ MassMatrixSystem::MassMatrixSystem(int dof)
       forces_(Eigen::VectorXd::Zero(dof > 0 ? dof : 0)),
       llt_(dof > 0 ? dof : 0) {
   if (dof <= 0) {
-    throw std::invalid_argument("MassMatrixSystem: dof = " + std::to_string(dof) +
+    throw std::logic_error("MassMatrixSystem: dof = " + std::to_string(dof) +
                                 "; expected > 0");
   }
 }

@@ -228,7 +228,7 @@ TEST(DriveParameterisation, BuildGivesTheLayoutsFunctionsOfEachSlice) {
   }
   std::vector<DriveFunction> one(1);
   EXPECT_THAT([&] { p.Build(full, &workspace, one); },
-              ThrowsMessage<std::invalid_argument>(
+              ThrowsMessage<std::logic_error>(  // a size invariant, not bad input
                   HasSubstr("1 drives and 2 layout workspaces for 2 channels")));
 }
 

@@ -247,7 +247,7 @@ TEST(HookeJeeves, OptionsAreValidated) {
   EXPECT_THAT([&] { HookeJeeves{o}; },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("step_reduction")));
   EXPECT_THAT([] { Summary s; HookeJeeves().Minimize(Rosenbrock(), Eigen::VectorXd::Zero(3), &s); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("start point has 3 entries")));
+              ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("start point has 3 entries")));
 }
 
 TEST(HookeJeeves, SummaryStartsAsNotRun) {

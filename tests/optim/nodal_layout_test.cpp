@@ -109,7 +109,7 @@ TEST_P(NodalLayoutTest, NodeAndDecisionMapsAgree) {
     EXPECT_EQ(l.NodesToDecision(nodes), unit) << "decision " << i;
   }
   EXPECT_THAT([&] { l.NodesToDecision(Eigen::VectorXd::Zero(l.NodeCount() + 1)); },
-              ::testing::Throws<std::invalid_argument>());
+              ::testing::Throws<std::logic_error>());
 }
 
 TEST_P(NodalLayoutTest, BuildThroughTheInterfaceInterpolatesTheNodesAndReusesItsWorkspace) {

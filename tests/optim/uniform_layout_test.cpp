@@ -158,7 +158,7 @@ TEST(UniformLayout, RejectsBadLayoutsAndDecisions) {
                   ::testing::HasSubstr("expected intervals + 1 = 7")));
   EXPECT_THAT(
       [&] { l.NodesToDecision(Eigen::VectorXd::Zero(8)); },
-      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("8 nodal values")));
+      ::testing::ThrowsMessage<std::logic_error>(::testing::HasSubstr("8 nodal values")));
 }
 
 }  // namespace

@@ -203,9 +203,16 @@ TEST(DormandPrinceIntegrator, PerComponentTolerancesAndStandardControllerWork) {
       DormandPrinceIntegrator(options).Integrate(system, 0.0, 10.0, x);
   EXPECT_EQ(summary.termination, IntegrationTermination::kSuccess);
   EXPECT_LT((x - system.Exact(10.0, x0)).cwiseAbs().maxCoeff(), kGlobalOverTol * 1e-8);
+  // A tolerance vector of the wrong size is the caller's bug (an internal invariant), not input.
   options.atol_vector = Eigen::Vector3d(1.0, 1.0, 1.0);
-  EXPECT_THROW(DormandPrinceIntegrator(options).Integrate(system, 0.0, 1.0, x),
-               std::invalid_argument);
+  try {
+    DormandPrinceIntegrator(options).Integrate(system, 0.0, 1.0, x);
+    FAIL() << "a wrong-sized atol_vector was accepted";
+  } catch (const std::invalid_argument&) {
+    FAIL() << "a size invariant must be std::logic_error, not std::invalid_argument (bad input)";
+  } catch (const std::logic_error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("atol_vector has size 3"));
+  }
 }
 
 TEST(DormandPrinceIntegrator, RespectsMaxStep) {
