@@ -267,5 +267,58 @@ TEST(Interrupt, KilledStudyLeavesEarlierOrCompleteResultsAndNoTemporaries) { Kil
 // registered with the interrupt handler (PendingTemporary), so no figure temporary survives.
 TEST(Interrupt, KilledStudyLeavesNoFigureTemporaries) { KillSweep(true); }
 
+// A file-size limit during the outputs (ulimit -f: EFBIG, SIGXFSZ ignored) and an output folder
+// that becomes read-only or vanishes mid-run are write errors like any other: exit 1 naming the
+// file and the reason, no temporary left, and every file whole — the earlier run's (the same
+// study, so the same bytes) or the new one's.
+TEST(DiskFaults, AFileSizeLimitEndsWithAClearErrorAndNoPartialFile) {
+  const fs::path base = FreshDir("disk_full");
+  const fs::path out = base / "out";
+  std::string args;
+  for (const auto& a : ShortStudy(out)) args += " '" + a + "'";
+  const CommandResult first = RunRfekit(args);
+  ASSERT_TRUE(first.exit_code == 0 || first.exit_code == 3) << first.output;
+  const auto reference = ReadFolder(out);
+  // 40 blocks of 512 bytes: drive.csv fits, the trajectories (about 170 kB) do not.
+  const CommandResult limited = rfekit::testing::RunShell("ulimit -f 40; '" +
+                                                          std::string(RFEKIT_BINARY) + "'" + args);
+  EXPECT_EQ(limited.exit_code, 1) << limited.output;
+  EXPECT_THAT(limited.output, HasSubstr("run failed: cannot write '" + out.string()));
+  EXPECT_THAT(limited.output, HasSubstr("File too large"));
+  const auto after = ReadFolder(out);
+  EXPECT_EQ(after.size(), reference.size());
+  for (const auto& [name, content] : after) {
+    EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+    if (reference.count(name) && name != "summary.json" && name != "report.html") {
+      EXPECT_EQ(content.size(), reference.at(name).size()) << name;
+    }
+  }
+  EXPECT_EQ(after.at("summary.json").size(), reference.at("summary.json").size());
+  fs::remove_all(base);
+}
+
+TEST(DiskFaults, AVanishedOutputFolderIsAWriteErrorNamingIt) {
+  const fs::path base = FreshDir("vanished");
+  const fs::path out = base / "out";
+  // The folder is replaced by a file while the study runs (after the check before any work,
+  // which creates nothing: the swap lands while it computes, or between its writes).
+  std::string args;
+  for (const auto& a : ShortStudy(out)) args += " '" + a + "'";
+  const CommandResult r = rfekit::testing::RunShell(
+      "(('" + std::string(RFEKIT_BINARY) + "'" + args + ") 2>&1 & pid=$!; " +
+      "for i in $(seq 1 200); do [ -d '" + out.string() + "' ] && break; sleep 0.01; done; " +
+      "rm -rf '" + out.string() + "'; echo x > '" + out.string() + "'; wait $pid)");
+  // Either the study wrote before the swap (and then the swap removed it), or it fails naming
+  // the path; never a crash, never a temporary next to the file.
+  if (r.exit_code != 0 && r.exit_code != 3) {
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(out.string()));
+  }
+  for (const auto& e : fs::directory_iterator(base)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  fs::remove_all(base);
+}
+
 }  // namespace
 }  // namespace rfekit::cli

@@ -91,6 +91,9 @@ void InstallInterruptHandlers() {
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
+  // A file-size limit (ulimit -f) must end in a clear write error (EFBIG: "File too large"), not
+  // in SIGXFSZ killing the process with its temporaries left behind.
+  ::signal(SIGXFSZ, SIG_IGN);
 }
 
 void EnsureDirectory(const std::filesystem::path& dir) {

@@ -12,7 +12,8 @@
 namespace rfekit::io {
 
 // Installs SIGINT/SIGTERM handlers that remove the temporary files of writes in progress and
-// exit with status 128 + signal. Called once by main().
+// exit with status 128 + signal, and ignores SIGXFSZ (a file-size limit then fails the write with
+// EFBIG, reported like any write error). Called once by main().
 void InstallInterruptHandlers();
 
 // Registers a temporary file (and optionally the child process writing it) with the interrupt
