@@ -153,7 +153,7 @@ def test_optimize_equals_the_cli(tmp_path):
     arrays = result.drive_arrays(t)
     assert set(arrays) == {"torque"} and arrays["torque"].shape == (11,)
     assert "OptimizeResult(" in repr(result)
-    assert result.checks_passed and result.summary["checks"] == cli["checks"]
+    assert result.checks_passed and result.summary["result_checks"] == cli["result_checks"]
 
 
 def test_failed_checks_are_reported_as_the_cli_does(tmp_path):
@@ -166,7 +166,7 @@ def test_failed_checks_are_reported_as_the_cli_does(tmp_path):
                              rigid=False, verify_tolerance=1e-8)
     assert not result.checks_passed
     assert [c["check"] for c in result.failed_checks] == ["verification_agreement"]
-    assert result.failed_checks == cli["checks"]["failed"]
+    assert result.failed_checks == cli["result_checks"]["failed"]
 
 
 def test_optimize_does_not_depend_on_threads():

@@ -87,10 +87,10 @@ TEST(Checks, AnInfeasibleOptimumExitsThreeAndSaysWhy) {
   }
   const auto summary = nlohmann::json::parse(ReadAll(dir / "out/summary.json"));
   EXPECT_FALSE(summary["feasible"].get<bool>());
-  EXPECT_FALSE(summary["checks"]["passed"].get<bool>());
-  ASSERT_EQ(summary["checks"]["failed"].size(), 2u);
-  EXPECT_EQ(summary["checks"]["failed"][0]["check"], "optimum_feasible");
-  EXPECT_THAT(summary["checks"]["failed"][0]["cause"].get<std::string>(),
+  EXPECT_FALSE(summary["result_checks"]["passed"].get<bool>());
+  ASSERT_EQ(summary["result_checks"]["failed"].size(), 2u);
+  EXPECT_EQ(summary["result_checks"]["failed"][0]["check"], "optimum_feasible");
+  EXPECT_THAT(summary["result_checks"]["failed"][0]["cause"].get<std::string>(),
               HasSubstr("is at its upper bound"));
   const std::string report = ReadAll(dir / "out/report.html");
   EXPECT_THAT(report, HasSubstr("This result failed 2 checks"));
@@ -103,7 +103,7 @@ TEST(Checks, AnInfeasibleOptimumExitsThreeAndSaysWhy) {
   EXPECT_THAT(v.output, HasSubstr("check failed (verification_feasible): replayed on full-20, the "
                                   "drive violates final_height = "));
   const auto vs = nlohmann::json::parse(ReadAll(dir / "verify/summary.json"));
-  EXPECT_FALSE(vs["checks"]["passed"].get<bool>());
+  EXPECT_FALSE(vs["result_checks"]["passed"].get<bool>());
   fs::remove_all(dir);
 }
 
@@ -116,8 +116,8 @@ TEST(Checks, VerificationAgreementIsCheckedAgainstItsTolerance) {
   ASSERT_EQ(pass.exit_code, 0) << pass.output;
   EXPECT_THAT(pass.output, Not(HasSubstr("check failed")));
   const auto ok = nlohmann::json::parse(ReadAll(dir / "out/summary.json"));
-  EXPECT_TRUE(ok["checks"]["passed"].get<bool>());
-  EXPECT_EQ(ok["checks"]["verify_tolerance"].get<double>(), 0.05);
+  EXPECT_TRUE(ok["result_checks"]["passed"].get<bool>());
+  EXPECT_EQ(ok["result_checks"]["verify_tolerance"].get<double>(), 0.05);
   const double difference = ok["verification"]["relative_difference"].get<double>();
   ASSERT_GT(difference, 1e-8);
 
@@ -126,7 +126,7 @@ TEST(Checks, VerificationAgreementIsCheckedAgainstItsTolerance) {
   EXPECT_THAT(fail.output, HasSubstr("check failed (verification_agreement): Omega on full-20 is "));
   EXPECT_THAT(fail.output, HasSubstr("above the tolerance 1e-6 %"));
   const auto bad = nlohmann::json::parse(ReadAll(dir / "out/summary.json"));
-  EXPECT_EQ(bad["checks"]["failed"][0]["check"], "verification_agreement");
+  EXPECT_EQ(bad["result_checks"]["failed"][0]["check"], "verification_agreement");
   EXPECT_EQ(bad["verification"]["relative_difference"].get<double>(), difference);
   fs::remove_all(dir);
 }

@@ -107,7 +107,7 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   std::vector<study::FailedCheck> failed;
   if (verify && run.result.ok) {
     failed = study::CheckReplay(run.result.constraints, model->Name());
-    summary["checks"] = io::FailedChecksJson(failed, std::nan(""));
+    summary["result_checks"] = io::FailedChecksJson(failed, std::nan(""));
   }
 
   // A failed run writes nothing: earlier results in --out stay intact.

@@ -254,7 +254,7 @@ nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenanc
   if (!m.optimal.trajectory.channels().empty()) {
     j["trajectory_columns"] = TrajectoryColumnsJson(m.optimal.trajectory.channels());
   }
-  j["checks"] = FailedChecksJson(s.failed_checks, s.options.verify_tolerance);
+  j["result_checks"] = FailedChecksJson(s.failed_checks, s.options.verify_tolerance);
   j["timings"] = {{"optimise_seconds", m.optimise_seconds},
                   {"verify_seconds", m.verify_seconds},
                   {"wall_seconds", s.wall_seconds}};

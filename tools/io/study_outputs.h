@@ -41,8 +41,9 @@ struct RunProvenance {
   nlohmann::json options;  // the effective options
 };
 
-// {passed, failed: [{check, message, cause}], verify_tolerance}: the checks a user relies on
-// (tools/study/checks.h); verify_tolerance left out when NaN.
+// summary.json's result_checks: {passed, failed: [{check, message, cause}], verify_tolerance}, the
+// checks a user relies on (tools/study/checks.h; not the runs' `checks`, the plausibility checks
+// of the motion such as a rope that never pushes); verify_tolerance left out when NaN.
 nlohmann::json FailedChecksJson(const std::vector<study::FailedCheck>& failed,
                                 double verify_tolerance);
 

@@ -2,7 +2,7 @@
 // The checks a user relies on when reading a study's result (docs/optimisation.md, "Checks and
 // exit code 3"): a run that finished but fails one of them must never look like a good result.
 // `rfekit optimize` / `verify` write their outputs and then exit with code 3, naming each failed
-// check in stderr, summary.json ("checks") and the report's first lines.
+// check in stderr, summary.json ("result_checks") and the report's first lines.
 //
 //   optimum_feasible         the optimum satisfies every constraint on the reduced model
 //   verification_feasible    replayed on the full RFE model it still satisfies every constraint

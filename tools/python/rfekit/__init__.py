@@ -273,5 +273,5 @@ def optimize(model: Optional[Model] = None, *, method: str = "", starts: int = 1
         rigid_optimal=_run(d["rigid_optimal"]),
         drive_csv=d["drive_csv"],
         wall_seconds=d["wall_seconds"],
-        failed_checks=[dict(c) for c in d["summary"]["checks"]["failed"]],
+        failed_checks=[dict(c) for c in d["summary"]["result_checks"]["failed"]],
     )
