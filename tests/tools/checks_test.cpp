@@ -104,6 +104,12 @@ TEST(Checks, AnInfeasibleOptimumExitsThreeAndSaysWhy) {
                                   "drive violates final_height = "));
   const auto vs = nlohmann::json::parse(ReadAll(dir / "verify/summary.json"));
   EXPECT_FALSE(vs["result_checks"]["passed"].get<bool>());
+  // verify writes its figures and a short report too, the failed check at its top.
+  const std::string verify_report = ReadAll(dir / "verify/report.html");
+  EXPECT_THAT(verify_report, HasSubstr("This result failed 1 check"));
+  EXPECT_THAT(verify_report, HasSubstr("<td>final_height</td>"));
+  EXPECT_THAT(verify_report, HasSubstr("data:image/png;base64,"));
+  EXPECT_TRUE(fs::exists(dir / "verify/elongation.png"));
   fs::remove_all(dir);
 }
 

@@ -126,7 +126,10 @@ TEST(RuntimeFailure, FailedRunLeavesEarlierResultsIntact) {
   const fs::path out = FreshDir("keep");
   ASSERT_EQ(RunRfekit("simulate --boom rigid --quiet --out '" + out.string() + "'").exit_code, 0);
   const auto before = ReadFolder(out);
-  ASSERT_EQ(before.size(), 2u);
+  // trajectory.csv, summary.json, report.html and the figures.
+  ASSERT_GE(before.size(), 3u);
+  ASSERT_TRUE(before.count("trajectory.csv") && before.count("summary.json") &&
+              before.count("report.html"));
   EXPECT_EQ(RunRfekit(kDivergingSimulate + " --quiet --out '" + out.string() + "'").exit_code, 1);
   EXPECT_EQ(ReadFolder(out), before);
   fs::remove_all(out);

@@ -119,8 +119,10 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
                           "above): is it in the channel's unit?"));
   }
   const std::filesystem::path out = parsed.Text("out");
-  io::WriteFileAtomically(out / "trajectory.csv", io::TrajectoryCsv(run.trajectory));
-  io::WriteJsonAtomically(out / "summary.json", summary);
+  for (const auto& w :
+       io::WriteSimulationOutputs(run, crane, problem, summary, provenance, failed, out)) {
+    if (!quiet) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
   if (!quiet) {
     for (const auto& w : run.result.warnings) {
       if (w.find("stability limit") == std::string::npos) std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -109,6 +109,143 @@ PlotSeries LimitLine(const crane::ConstraintSpec& c, double t0, double t1) {
   return s;
 }
 
+// The provenance as a readable table: one row per option and per machine property (a raw JSON
+// dump ran wider than the page).
+ReportTable ProvenanceTable(const RunProvenance& provenance, const nlohmann::json& prov,
+                            const std::vector<std::vector<std::string>>& timings) {
+  ReportTable t;
+  t.header = {"item", "value"};
+  t.rows.push_back({"rfekit version", prov["rfekit_version"].get<std::string>()});
+  t.rows.push_back({"model", provenance.model});
+  for (const auto& [key, value] : provenance.options.items()) {
+    t.rows.push_back({"option " + key, value.is_string() ? value.get<std::string>() : value.dump()});
+  }
+  const auto& machine = prov["machine"];
+  t.rows.push_back({"machine", machine.value("host", std::string("?")) + ", " +
+                                   machine.value("cpu", std::string("?")) + ", " +
+                                   std::to_string(machine.value("cores", 0)) + " cores"});
+  t.rows.push_back({"started (UTC)", prov["started_utc"].get<std::string>()});
+  for (const auto& row : timings) t.rows.push_back(row);
+  return t;
+}
+
+// A figure of a run set: its file name, caption and plot.
+struct Figure {
+  std::string file, caption;
+  PlotSpec spec;
+};
+
+std::string RunLabel(const study::StudyRun& run) {
+  if (run.name == "initial") return "initial, " + run.model;
+  if (run.name == "rigid_optimal") return std::string("optimised on the rigid boom");
+  if (run.name == "optimal") return "optimised on " + run.model;
+  if (run.name == "verification") return "replayed on " + run.model;
+  return run.model;  // a single simulation (simulate, verify)
+}
+
+std::string RunStyle(const study::StudyRun& run) {
+  // The replay often lies exactly on curve III: dashed with open circles so both stay visible.
+  return run.name == "verification" ? std::string("linespoints lw 2 dt 2 pt 6 ps 0.8 pi -40")
+                                    : std::string("lines lw 2");
+}
+
+// The figures of `runs` (those with a name and a trajectory): one per drive channel (the drives
+// of `drive_runs`), the kind's own (crane.Figures(), else the objective's channel) with the
+// constraints' limits; the extra channels of a figure are drawn from `main`.
+std::vector<Figure> FiguresOf(const crane::CraneDefinition& crane, const crane::Criteria& criteria,
+                              const optim::DriveParameterisation& p,
+                              const std::vector<const study::StudyRun*>& runs,
+                              const std::vector<const study::StudyRun*>& drive_runs,
+                              const study::StudyRun& main, const std::string& drive_caption) {
+  std::vector<Figure> figures;
+  const double t0 = main.trajectory.empty() ? 0.0 : main.trajectory.time(0);
+  const double t1 = main.trajectory.empty() ? criteria.t_end
+                                            : main.trajectory.time(main.trajectory.rows() - 1);
+  const crane::ChannelTable& outputs = crane.Outputs();
+  for (int k = 0; k < p.ChannelCount(); ++k) {
+    PlotSpec spec;
+    spec.title = "Drive " + p.channel(k).name + " (" + p.channel(k).unit + ")";
+    spec.x_label = "t [s]";
+    spec.y_label = p.channel(k).name + " [" + p.channel(k).unit + "]";
+    for (const study::StudyRun* run : drive_runs) {
+      if (run->name.empty() || run->drives.size() != static_cast<size_t>(p.ChannelCount())) continue;
+      PlotSeries series;
+      series.title = RunLabel(*run);
+      for (const double t : run->trajectory.times()) {
+        series.x.push_back(t);
+        series.y.push_back(run->drives[static_cast<size_t>(k)].Value(t));
+      }
+      spec.series.push_back(std::move(series));
+    }
+    const std::string file = p.ChannelCount() == 1 ? "drive.png" : "drive_" + p.channel(k).name + ".png";
+    figures.push_back({file, "Drive function " + p.channel(k).name + drive_caption, spec});
+  }
+  std::vector<crane::FigureSpec> specs = crane.Figures();
+  if (specs.empty() && criteria.objective.statistic != crane::Statistic::kCustom) {
+    specs.push_back({"objective.png", criteria.objective_description, {criteria.objective.channel},
+                     criteria.objective.channel});
+  }
+  for (const crane::FigureSpec& f : specs) {
+    PlotSpec spec;
+    spec.title = f.title;
+    spec.x_label = f.x_channel.empty() ? "t [s]" : f.x_label;
+    spec.y_label = f.y_label;
+    const int abscissa = f.x_channel.empty() ? -1 : outputs.Index(f.x_channel);
+    const int first = outputs.Index(f.channels.front());
+    for (const study::StudyRun* run : runs) {
+      if (run->name.empty() || run->trajectory.empty()) continue;
+      spec.series.push_back(SeriesOf(*run, first, RunLabel(*run), RunStyle(*run), abscissa));
+    }
+    for (size_t c = 1; c < f.channels.size(); ++c) {
+      if (main.trajectory.empty()) break;
+      const int ch = outputs.Index(f.channels[c]);
+      spec.series.push_back(
+          SeriesOf(main, ch, f.channels[c] + " (" + outputs[ch].description + ")",
+                   "lines lw 1 lc rgb 'gray'", abscissa));
+    }
+    for (const crane::ConstraintSpec& c : criteria.constraints) {
+      if (abscissa >= 0) break;  // limit lines are drawn against time
+      if (c.functional.statistic != crane::Statistic::kCustom &&
+          c.functional.channel == f.channels.front() && c.functional.statistic != crane::Statistic::kAbsValueAt &&
+          c.functional.statistic != crane::Statistic::kMaxAbs) {
+        spec.series.push_back(LimitLine(c, t0, t1));
+      }
+    }
+    figures.push_back({f.file, f.title, spec});
+  }
+  return figures;
+}
+
+// The constraints of a run with units and bounds.
+ReportTable ConstraintTable(const std::string& caption,
+                            const std::vector<crane::ConstraintValue>& constraints) {
+  ReportTable c;
+  c.caption = caption;
+  c.header = {"constraint", "value", "limit", "unit", "kind", "satisfied"};
+  for (const auto& k : constraints) {
+    c.rows.push_back({k.name, Fixed(k.value, 4), Fixed(k.limit, 4), k.unit, k.upper ? "<=" : ">=",
+                      k.satisfied ? "yes" : "NO"});
+  }
+  return c;
+}
+
+ReportSection FiguresSection(const std::vector<Figure>& figures, const std::filesystem::path& out) {
+  ReportSection section;
+  section.title = "Figures";
+  for (const auto& f : figures) section.figures.push_back({f.caption, out / f.file});
+  return section;
+}
+
+// The report's warning box: one line per failed check.
+std::vector<std::string> CheckWarnings(const std::vector<study::FailedCheck>& failed) {
+  std::vector<std::string> lines;
+  for (const auto& f : failed) {
+    lines.push_back("Check " + f.check + " failed: " + f.message +
+                    (f.cause.empty() ? "." : ". Likely cause: " + f.cause + "."));
+  }
+  return lines;
+}
+
 }  // namespace
 
 std::string TrajectoryCsv(const crane::Trajectory& trajectory) {
@@ -281,80 +418,12 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
 
   // Figures: the drives, the objective's channel, and the kind's own (paper Fig. 4/7 and 5/8
   // for the onshore crane). The replay on the full model is drawn dashed over curve III.
-  struct Figure {
-    std::string file, caption;
-    PlotSpec spec;
-  };
-  std::vector<Figure> figures;
   const std::vector<const study::StudyRun*> runs = {&m.initial, &s.rigid_optimal, &m.optimal,
                                                     &m.verification};
-  const auto label = [](const study::StudyRun& run) {
-    if (run.name == "initial") return "initial, " + run.model;
-    if (run.name == "rigid_optimal") return std::string("optimised on the rigid boom");
-    if (run.name == "optimal") return "optimised on " + run.model;
-    return "replayed on " + run.model;
-  };
-  const auto style = [](const study::StudyRun& run) {
-    // The replay often lies exactly on curve III: dashed with open circles so both stay visible.
-    return run.name == "verification" ? std::string("linespoints lw 2 dt 2 pt 6 ps 0.8 pi -40")
-                                      : std::string("lines lw 2");
-  };
-  const double t0 = m.optimal.trajectory.empty() ? 0.0 : m.optimal.trajectory.time(0);
-  const double t1 = m.optimal.trajectory.empty() ? criteria.t_end
-                                                 : m.optimal.trajectory.time(m.optimal.trajectory.rows() - 1);
-  const crane::ChannelTable& outputs = crane.Outputs();
   const optim::DriveParameterisation& p = m.parameterisation;
-  for (int k = 0; k < p.ChannelCount(); ++k) {
-    PlotSpec spec;
-    spec.title = "Drive " + p.channel(k).name + " (" + p.channel(k).unit + ")";
-    spec.x_label = "t [s]";
-    spec.y_label = p.channel(k).name + " [" + p.channel(k).unit + "]";
-    for (const study::StudyRun* run : {&m.initial, &s.rigid_optimal, &m.optimal}) {
-      if (run->name.empty() || run->drives.size() != static_cast<size_t>(p.ChannelCount())) continue;
-      PlotSeries series;
-      series.title = label(*run);
-      for (const double t : run->trajectory.times()) {
-        series.x.push_back(t);
-        series.y.push_back(run->drives[static_cast<size_t>(k)].Value(t));
-      }
-      spec.series.push_back(std::move(series));
-    }
-    const std::string file = p.ChannelCount() == 1 ? "drive.png" : "drive_" + p.channel(k).name + ".png";
-    figures.push_back({file, "Drive function " + p.channel(k).name + ": initial and optimised", spec});
-  }
-  std::vector<crane::FigureSpec> specs = crane.Figures();
-  if (specs.empty() && criteria.objective.statistic != crane::Statistic::kCustom) {
-    specs.push_back({"objective.png", criteria.objective_description, {criteria.objective.channel},
-                     criteria.objective.channel});
-  }
-  for (const crane::FigureSpec& f : specs) {
-    PlotSpec spec;
-    spec.title = f.title;
-    spec.x_label = f.x_channel.empty() ? "t [s]" : f.x_label;
-    spec.y_label = f.y_label;
-    const int abscissa = f.x_channel.empty() ? -1 : outputs.Index(f.x_channel);
-    const int first = outputs.Index(f.channels.front());
-    for (const study::StudyRun* run : runs) {
-      if (run->name.empty() || run->trajectory.empty()) continue;
-      spec.series.push_back(SeriesOf(*run, first, label(*run), style(*run), abscissa));
-    }
-    for (size_t c = 1; c < f.channels.size(); ++c) {
-      if (m.optimal.trajectory.empty()) break;
-      const int ch = outputs.Index(f.channels[c]);
-      spec.series.push_back(
-          SeriesOf(m.optimal, ch, f.channels[c] + " (" + outputs[ch].description + ")",
-                   "lines lw 1 lc rgb 'gray'", abscissa));
-    }
-    for (const crane::ConstraintSpec& c : criteria.constraints) {
-      if (abscissa >= 0) break;  // limit lines are drawn against time
-      if (c.functional.statistic != crane::Statistic::kCustom &&
-          c.functional.channel == f.channels.front() && c.functional.statistic != crane::Statistic::kAbsValueAt &&
-          c.functional.statistic != crane::Statistic::kMaxAbs) {
-        spec.series.push_back(LimitLine(c, t0, t1));
-      }
-    }
-    figures.push_back({f.file, f.title, spec});
-  }
+  const std::vector<Figure> figures =
+      FiguresOf(crane, criteria, p, runs, {&m.initial, &s.rigid_optimal, &m.optimal}, m.optimal,
+                /*drive_caption=*/": initial and optimised");
   for (const auto& f : figures) {
     std::string error;
     if (!RenderPlot(f.spec, out / f.file, &error)) warnings.push_back(f.file + ": " + error);
@@ -368,10 +437,7 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   report.subtitle = "model: " + provenance.model + "; " + s.kind + " crane, " + s.variant +
                     " variant; optimised on " + m.optimal.model + " with " + s.options.method +
                     ", verified on " + m.verification.model;
-  for (const auto& f : s.failed_checks) {
-    report.warnings.push_back("Check " + f.check + " failed: " + f.message +
-                              (f.cause.empty() ? "." : ". Likely cause: " + f.cause + "."));
-  }
+  report.warnings = CheckWarnings(s.failed_checks);
   {
     ReportSection section;
     section.title = "Result";
@@ -406,14 +472,10 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
               {criteria.objective_name + " optimal / initial",
                Fixed(m.optimal.result.objective / m.initial.result.objective)}};
     section.tables.push_back(v);
-    ReportTable c;
-    c.caption = "Constraints at the optimum (reduced model)";
-    c.header = {"constraint", "value", "limit", "unit", "kind", "satisfied"};
-    for (const auto& k : m.optimal.result.constraints) {
-      c.rows.push_back({k.name, Fixed(k.value, 4), Fixed(k.limit, 4), k.unit, k.upper ? "<=" : ">=",
-                        k.satisfied ? "yes" : "no"});
-    }
-    section.tables.push_back(c);
+    section.tables.push_back(
+        ConstraintTable("Constraints at the optimum (reduced model)", m.optimal.result.constraints));
+    section.tables.push_back(ConstraintTable("Constraints replayed on the full model",
+                                             m.verification.result.constraints));
     for (int k = 0; k < p.ChannelCount(); ++k) {
       ReportTable d;
       d.caption = "Nodal values of " + p.channel(k).name + " (" + p.channel(k).unit + ")";
@@ -432,12 +494,7 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
     }
     report.sections.push_back(section);
   }
-  {
-    ReportSection section;
-    section.title = "Figures";
-    for (const auto& f : figures) section.figures.push_back({f.caption, out / f.file});
-    report.sections.push_back(section);
-  }
+  report.sections.push_back(FiguresSection(figures, out));
   {
     ReportSection section;
     section.title = "Optimisation";
@@ -459,18 +516,10 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   {
     ReportSection section;
     section.title = "Provenance";
-    ReportTable t;
-    t.header = {"item", "value"};
-    const auto prov = summary["provenance"];
-    t.rows = {{"rfekit version", prov["rfekit_version"].get<std::string>()},
-              {"model", provenance.model},
-              {"options", provenance.options.dump()},
-              {"machine", prov["machine"].dump()},
-              {"started (UTC)", prov["started_utc"].get<std::string>()},
-              {"wall time [s]", Fixed(s.wall_seconds, 2)},
-              {"optimisation [s]", Fixed(m.optimise_seconds, 2)},
-              {"verification [s]", Fixed(m.verify_seconds, 2)}};
-    section.tables.push_back(t);
+    section.tables.push_back(ProvenanceTable(provenance, summary["provenance"],
+                                             {{"wall time [s]", Fixed(s.wall_seconds, 2)},
+                                              {"optimisation [s]", Fixed(m.optimise_seconds, 2)},
+                                              {"verification [s]", Fixed(m.verify_seconds, 2)}}));
     section.preformatted = provenance.model_text;
     report.sections.push_back(section);
   }
@@ -509,6 +558,64 @@ nlohmann::json SimulationSummaryJson(const study::StudyRun& run, const crane::Cr
   summary["trajectory_columns"] = TrajectoryColumnsJson(model.Outputs());
   summary["provenance"] = Provenance();
   return summary;
+}
+
+std::vector<std::string> WriteSimulationOutputs(const study::StudyRun& run,
+                                                const crane::CraneDefinition& crane,
+                                                const crane::DriveProblem& problem,
+                                                const nlohmann::json& summary,
+                                                const RunProvenance& provenance,
+                                                const std::vector<study::FailedCheck>& failed,
+                                                const std::filesystem::path& out) {
+  std::vector<std::string> warnings;
+  EnsureDirectory(out);
+  WriteFileAtomically(out / "trajectory.csv", TrajectoryCsv(run.trajectory));
+  const std::vector<Figure> figures =
+      FiguresOf(crane, problem.criteria, problem.parameterisation, {&run}, {&run}, run, "");
+  for (const auto& f : figures) {
+    std::string error;
+    if (!RenderPlot(f.spec, out / f.file, &error)) warnings.push_back(f.file + ": " + error);
+  }
+  const crane::Criteria& criteria = problem.criteria;
+  const std::string command = summary.value("command", std::string("simulate"));
+  Report report;
+  report.title = "rfekit " + command + ": " + crane.Title();
+  report.subtitle = "model: " + provenance.model + "; " + std::string(crane.Kind()) + " crane, " +
+                    summary.value("variant", std::string()) + " variant, on " + run.model +
+                    "; drive: " + summary.value("drive", std::string());
+  report.warnings = CheckWarnings(failed);
+  {
+    ReportSection section;
+    section.title = "Result";
+    section.text = criteria.objective_name + ": " + criteria.objective_description + ".";
+    ReportTable t;
+    t.header = {"quantity", "value"};
+    t.rows.push_back({criteria.objective_name, Fixed(run.result.objective)});
+    for (const auto& metric : run.result.metrics) {
+      t.rows.push_back({metric.name + (metric.unit.empty() ? "" : " [" + metric.unit + "]"),
+                        Fixed(metric.value, 4)});
+    }
+    t.rows.push_back({"model", run.model + " (" + std::to_string(run.result.dof) + " dof, " +
+                                   run.result.integrator + ", " +
+                                   std::to_string(run.result.steps) + " steps)"});
+    section.tables.push_back(t);
+    section.tables.push_back(ConstraintTable("Constraints", run.result.constraints));
+    report.sections.push_back(section);
+  }
+  report.sections.push_back(FiguresSection(figures, out));
+  {
+    ReportSection section;
+    section.title = "Provenance";
+    section.tables.push_back(ProvenanceTable(
+        provenance, summary["provenance"],
+        {{"wall time [s]", Fixed(summary.value("wall_seconds", 0.0), 3)}}));
+    section.preformatted = provenance.model_text;
+    report.sections.push_back(section);
+  }
+  WriteFileAtomically(out / "report.html", RenderReportHtml(report));
+  // summary.json last: its presence means the outputs are complete.
+  WriteJsonAtomically(out / "summary.json", summary);
+  return warnings;
 }
 
 }  // namespace rfekit::io

@@ -65,4 +65,17 @@ nlohmann::json SimulationSummaryJson(const study::StudyRun& run, const crane::Cr
                                      const std::string& command, const std::string& drive_source,
                                      const RunProvenance& provenance, double wall_seconds);
 
+// The outputs of one simulation (`rfekit simulate`, `rfekit verify`) into `out`: trajectory.csv,
+// the figures of the drives and of the kind (constraint limits drawn), report.html (the result,
+// the constraints with units, the failed checks in a box at the top, provenance) and `summary`
+// as summary.json, last. Returns the warnings (a figure not drawn); throws std::runtime_error
+// when a file cannot be written.
+std::vector<std::string> WriteSimulationOutputs(const study::StudyRun& run,
+                                                const crane::CraneDefinition& crane,
+                                                const crane::DriveProblem& problem,
+                                                const nlohmann::json& summary,
+                                                const RunProvenance& provenance,
+                                                const std::vector<study::FailedCheck>& failed,
+                                                const std::filesystem::path& out);
+
 }  // namespace rfekit::io
