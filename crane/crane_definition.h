@@ -19,6 +19,8 @@
 #include "crane/crane_model.h"
 #include "crane/functional.h"
 #include "crane/plausibility.h"
+#include "crane/sketch.h"
+#include "crane/trajectory.h"
 #include "optim/drive_parameterisation.h"
 #include "rfe/beam.h"
 
@@ -144,6 +146,14 @@ class CraneDefinition {
   // Values that are valid but far outside what cranes have (crane/plausibility.h): warnings
   // before any work. The default judges the boom (BoomPlausibility at g = 9.81 m/s^2).
   virtual std::vector<PlausibilityNote> Plausibility() const;
+
+  // The crane drawn at row `row` of a recorded trajectory of one of its models (the report's
+  // animation), the boom's elastic deflection magnified `magnify` times; empty (the default):
+  // the kind draws nothing, or the trajectory lacks a channel it needs.
+  virtual std::vector<SketchShape> Sketch(const Trajectory& /*trajectory*/, int /*row*/,
+                                          double /*magnify*/) const {
+    return {};
+  }
 
   // The variant `variant` names ("" = the default); throws std::invalid_argument naming the
   // known variants when it is not one of them.

@@ -80,3 +80,16 @@ if(RFEKIT_BUILD_PYTHON)
                          ENVIRONMENT "${rfekit_python_env}")
   endforeach()
 endif()
+
+# The study's report.html in headless Chromium (Debian's chromium; .ci/run installs it): no
+# console message, embedded figures, an animation that moves. Left out, with a message, when no
+# chromium is found at configure time. Labelled tools_slow (a browser under ASan is not the point).
+find_program(RFEKIT_CHROMIUM NAMES chromium chromium-browser)
+if(RFEKIT_CHROMIUM)
+  add_test(NAME report.in_browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_browser_test.sh
+                   $<TARGET_FILE:rfekit> ${RFEKIT_CHROMIUM} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+  set_tests_properties(report.in_browser PROPERTIES LABELS tools_slow TIMEOUT 600)
+else()
+  message(STATUS "rfekit: no chromium found: the report's browser test (report.in_browser) is left out")
+endif()

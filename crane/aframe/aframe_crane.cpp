@@ -131,6 +131,45 @@ std::vector<PlausibilityNote> AFrameCrane::Plausibility() const {
   return notes;
 }
 
+std::vector<SketchShape> AFrameCrane::Sketch(const Trajectory& trajectory, int row,
+                                             double magnify) const {
+  const ChannelTable& c = trajectory.channels();
+  const auto gamma = c.Find("gamma"), xn = c.Find("x_N"), zn = c.Find("z_N"), zv = c.Find("z_v"),
+             theta = c.Find("theta_v"), w = c.Find("tip_deflection");
+  if (!gamma || !xn || !zn || !zv || !theta || row < 0 || row >= trajectory.rows()) return {};
+  const double z = trajectory.value(row, *zv), th = trajectory.value(row, *theta);
+  const double ct = std::cos(th), st = std::sin(th);
+  // A point of the vessel's frame in the world: R(theta_v) p + (0, z_v).
+  const auto world = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(ct * p.x() - st * p.y(), z + st * p.x() + ct * p.y());
+  };
+  const double g = trajectory.value(row, *gamma);
+  const double deflection = w ? trajectory.value(row, *w) : 0.0;
+  const double L = params_.boom.Length();
+  // The frame from the hinge, gamma from the vessel's vertical (positive astern), its elastic
+  // line the cantilever's static shape scaled to the top's deflection.
+  const Eigen::Vector2d axis(std::sin(g), std::cos(g)), normal(std::cos(g), -std::sin(g));
+  SketchShape frame{SketchShape::Kind::kStructure, {}};
+  for (int i = 0; i <= 8; ++i) {
+    const double u = i / 8.0;
+    frame.points.push_back(world(params_.frame.hinge + u * L * axis +
+                                 magnify * deflection * u * u * (3.0 - u) / 2.0 * normal));
+  }
+  const Eigen::Vector2d top = frame.points.back();
+  const Eigen::Vector2d load(trajectory.value(row, *xn), trajectory.value(row, *zn));
+  const double deck = params_.frame.hinge.y();
+  const double stern = params_.frame.hinge.x() + 0.5;  // the A-frame stands at the stern
+  return {
+      {SketchShape::Kind::kGround, {Eigen::Vector2d(stern - 40.0, 0.0), Eigen::Vector2d(stern + 25.0, 0.0)}},
+      {SketchShape::Kind::kStructure,
+       {world({stern - 35.0, deck}), world({stern, deck}), world({stern, -2.0}),
+        world({stern - 33.0, -2.0}), world({stern - 35.0, deck})}},
+      frame,
+      {SketchShape::Kind::kRope, {world(params_.winch.drum), top, load}},
+      {SketchShape::Kind::kLoad, {load}},
+  };
+}
+
 std::vector<FigureSpec> AFrameCrane::Figures() const {
   return {{"load_path.png", "The load's path in space (x astern, z up)", {"z_N"}, "z_N [m]",
            "x_N", "x_N [m]"},

@@ -34,6 +34,8 @@ class AFrameCrane final : public CraneDefinition {
   std::vector<ComparedOutput> ComparedOutputs() const override;
   std::vector<FigureSpec> Figures() const override;
   std::vector<PlausibilityNote> Plausibility() const override;
+  std::vector<SketchShape> Sketch(const Trajectory& trajectory, int row,
+                                  double magnify) const override;
 
   const AFrameParams& Params() const { return params_; }
 

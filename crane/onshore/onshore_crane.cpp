@@ -291,6 +291,37 @@ std::vector<PlausibilityNote> OnshoreCrane::Plausibility() const {
   return notes;
 }
 
+std::vector<SketchShape> OnshoreCrane::Sketch(const Trajectory& trajectory, int row,
+                                              double magnify) const {
+  const ChannelTable& c = trajectory.channels();
+  const auto phi = c.Find("phi"), xn = c.Find("x_N"), yn = c.Find("y_N"), yd = c.Find("y_d"),
+             w = c.Find("tip_deflection");
+  if (!phi || !xn || !yn || !yd || row < 0 || row >= trajectory.rows()) return {};
+  const double f = trajectory.value(row, *phi);
+  const double deflection = w ? trajectory.value(row, *w) : 0.0;
+  const double L = params_.boom.Length();
+  const Eigen::Vector2d axis(std::cos(f), std::sin(f)), normal(-std::sin(f), std::cos(f));
+  // The boom's elastic line drawn as the clamped cantilever's static shape scaled to the tip's
+  // deflection: w(s) = w_T (s/L)^2 (3 - s/L) / 2.
+  SketchShape boom{SketchShape::Kind::kStructure, {}};
+  for (int i = 0; i <= 12; ++i) {
+    const double u = i / 12.0;
+    boom.points.push_back(u * L * axis + magnify * deflection * u * u * (3.0 - u) / 2.0 * normal);
+  }
+  const Eigen::Vector2d tip = boom.points.back();
+  const Eigen::Vector2d load(trajectory.value(row, *xn), trajectory.value(row, *yn));
+  const Eigen::Vector2d& drum = params_.winch.drum;
+  const double deck = trajectory.value(row, *yd);
+  return {
+      {SketchShape::Kind::kGround, {Eigen::Vector2d(-5.0, 0.0), Eigen::Vector2d(2.0, 0.0)}},
+      {SketchShape::Kind::kGround,
+       {Eigen::Vector2d(load.x() - 6.0, deck), Eigen::Vector2d(load.x() + 6.0, deck)}},
+      boom,
+      {SketchShape::Kind::kRope, {drum, tip, load}},
+      {SketchShape::Kind::kLoad, {load}},
+  };
+}
+
 std::vector<FigureSpec> OnshoreCrane::Figures() const {
   return {{"elongation.png",
            "Relative rope elongation dl / dl_stat (paper Fig. 5/8): I initial, II optimised on the "

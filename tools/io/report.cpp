@@ -1,5 +1,6 @@
 #include "tools/io/report.h"
 
+#include <cctype>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -88,6 +89,13 @@ std::string RenderReportHtml(const Report& report) {
           "pre{background:#f6f6f6;padding:.8em;overflow-x:auto;font-size:.85em}\n"
           ".warning{border:2px solid #b00;background:#fff0f0;padding:.6em 1em;margin:1em 0}"
           ".warning strong{color:#b00}\n"
+          ".animation .panels{display:flex;gap:1em;flex-wrap:wrap}.animation .panel{flex:1 1 420px;"
+          "margin:0}.animation svg{width:100%;height:320px;background:#f4f8fb;border:1px solid #ccd}"
+          ".animation polyline{fill:none;stroke-linejoin:round;vector-effect:non-scaling-stroke}"
+          ".animation .structure{stroke:#345;stroke-width:4}.animation .rope{stroke:#a60;"
+          "stroke-width:1.5}.animation .ground{stroke:#3a7bd5;stroke-width:2}"
+          ".animation .load{fill:#c33}.animation .controls{margin:.4em 0}"
+          ".animation input[type=range]{width:60%;vertical-align:middle}\n"
        << "</style>\n</head>\n<body>\n<h1>" << HtmlEscape(report.title) << "</h1>\n";
   if (!report.subtitle.empty()) html << "<p><em>" << HtmlEscape(report.subtitle) << "</em></p>\n";
   if (!report.warnings.empty()) {
@@ -98,8 +106,18 @@ std::string RenderReportHtml(const Report& report) {
     html << "</ul></div>\n";
   }
   for (const auto& section : report.sections) {
-    html << "<h2>" << HtmlEscape(section.title) << "</h2>\n";
+    // An id from the title ("motion", "figures"): report.html#motion opens at the section.
+    std::string id;
+    for (const char c : section.title) {
+      if (std::isalnum(static_cast<unsigned char>(c))) {
+        id += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      } else if (!id.empty() && id.back() != '-') {
+        id += '-';
+      }
+    }
+    html << "<h2 id=\"" << HtmlEscape(id) << "\">" << HtmlEscape(section.title) << "</h2>\n";
     RenderParagraphs(section.text, html);
+    if (!section.html.empty()) html << section.html;
     for (const auto& table : section.tables) {
       html << "<table>\n";
       if (!table.caption.empty()) html << "<caption>" << HtmlEscape(table.caption) << "</caption>\n";

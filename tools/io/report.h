@@ -26,6 +26,7 @@ struct ReportSection {
   std::vector<ReportTable> tables;
   std::vector<ReportFigure> figures;
   std::string preformatted;  // shown verbatim in a <pre> block when non-empty (e.g. the model file)
+  std::string html;          // trusted markup inserted as is, after the text (the animation)
 };
 
 struct Report {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "tools/io/animation.h"
 #include "tools/io/drive_csv.h"
 #include "tools/io/input_error.h"
 #include "tools/io/output.h"
@@ -233,6 +234,22 @@ ReportSection FiguresSection(const std::vector<Figure>& figures, const std::file
   ReportSection section;
   section.title = "Figures";
   for (const auto& f : figures) section.figures.push_back({f.caption, out / f.file});
+  return section;
+}
+
+// The animation of the runs' motion (empty html when the kind draws nothing).
+ReportSection MotionSection(const crane::CraneDefinition& crane, const std::vector<AnimatedRun>& runs) {
+  ReportSection section;
+  section.title = "Motion";
+  const Animation a = AnimateRuns(crane, runs);
+  if (a.html.empty()) return section;
+  section.text = "The crane's motion, " + std::to_string(a.frames) +
+                 " frames on one clock" + (runs.size() > 1 ? " for every run" : "") +
+                 (a.magnify > 1.0 ? "; the boom's elastic deflection magnified " +
+                                        FormatNumber(a.magnify) + " times"
+                                  : std::string()) +
+                 ". Play, pause or drag the slider.";
+  section.html = a.html;
   return section;
 }
 
@@ -495,6 +512,13 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
     report.sections.push_back(section);
   }
   report.sections.push_back(FiguresSection(figures, out));
+  if (ReportSection motion = MotionSection(crane, {{"initial drive (" + m.initial.model + ")",
+                                                    &m.initial.trajectory},
+                                                   {"optimal drive (" + m.optimal.model + ")",
+                                                    &m.optimal.trajectory}});
+      !motion.html.empty()) {
+    report.sections.push_back(std::move(motion));
+  }
   {
     ReportSection section;
     section.title = "Optimisation";
@@ -603,6 +627,10 @@ std::vector<std::string> WriteSimulationOutputs(const study::StudyRun& run,
     report.sections.push_back(section);
   }
   report.sections.push_back(FiguresSection(figures, out));
+  if (ReportSection motion = MotionSection(crane, {{run.model, &run.trajectory}});
+      !motion.html.empty()) {
+    report.sections.push_back(std::move(motion));
+  }
   {
     ReportSection section;
     section.title = "Provenance";
