@@ -26,6 +26,9 @@ add_library(rfekit::io ALIAS rfekit_io)
 target_link_libraries(rfekit_io PUBLIC rfekit::study tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PRIVATE rfekit_options)
 rfekit_module_includes(rfekit_io tools/io)
+# Map files (tools/io/map_file.cpp) use the HDF5 C API; Debian's serial flavour is enough (only
+# one process writes a map file).
+target_link_libraries(rfekit_io PRIVATE hdf5::hdf5)
 target_include_directories(rfekit_io PUBLIC ${PROJECT_BINARY_DIR}/generated)
 
 file(GLOB RFEKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -34,6 +37,12 @@ add_library(rfekit_cli ${RFEKIT_CLI_SOURCES})
 add_library(rfekit::cli ALIAS rfekit_cli)
 target_link_libraries(rfekit_cli PUBLIC rfekit::io Boost::program_options PRIVATE rfekit_options)
 rfekit_module_includes(rfekit_cli tools/cli)
+# `rfekit map build` under mpirun (tools/cli/map_command.cpp): optional.
+if(RFEKIT_HAVE_MPI)
+  target_link_libraries(rfekit_cli PRIVATE MPI::MPI_C)
+  # The C API only: without these, mpi.h pulls in the deprecated C++ bindings (another library).
+  target_compile_definitions(rfekit_cli PRIVATE RFEKIT_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 add_executable(rfekit cli/main.cpp)
 target_link_libraries(rfekit PRIVATE rfekit::cli rfekit_options)

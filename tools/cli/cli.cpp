@@ -20,6 +20,7 @@ const std::vector<Command>& Commands() {
       {"bench", "timing of the rigid, m = 3 and full models on the same work", RunBenchCommand},
       {"reduction", "model-reduction study: m = 0..K against the full RFE model",
        RunReductionCommand},
+      {"map", "map of base functions: build one over a grid (threads, MPI), query it", RunMapCommand},
   };
   return commands;
 }

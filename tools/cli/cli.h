@@ -49,5 +49,6 @@ int RunOptimizeCommand(const std::vector<std::string>& args);
 int RunVerifyCommand(const std::vector<std::string>& args);
 int RunBenchCommand(const std::vector<std::string>& args);
 int RunReductionCommand(const std::vector<std::string>& args);
+int RunMapCommand(const std::vector<std::string>& args);  // map build, map query
 
 }  // namespace rfekit::cli

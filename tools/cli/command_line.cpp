@@ -25,6 +25,13 @@ OptionSet& OptionSet::Text(const std::string& name, const std::string& help,
   return *this;
 }
 
+OptionSet& OptionSet::TextList(const std::string& name, const std::string& help) {
+  description_.add_options()(name.c_str(), po::value<std::vector<std::string>>()->composing(),
+                             help.c_str());
+  expected_[name] = "a value";
+  return *this;
+}
+
 OptionSet& OptionSet::Integer(const std::string& name, const std::string& help,
                               std::optional<int> fallback) {
   auto* v = po::value<int>();

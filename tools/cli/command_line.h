@@ -27,6 +27,8 @@ class OptionSet {
   OptionSet& Integer(const std::string& name, const std::string& help,
                      std::optional<int> fallback = std::nullopt);
   OptionSet& Unsigned(const std::string& name, const std::string& help, std::uint64_t fallback);
+  // An option that may be given several times (--axis A=1,2 --axis B=3): its values in order.
+  OptionSet& TextList(const std::string& name, const std::string& help);
   // A number with its unit ("s", "-").
   OptionSet& Real(const std::string& name, const std::string& unit, const std::string& help,
                   std::optional<double> fallback = std::nullopt);
@@ -50,6 +52,10 @@ class ParsedCommandLine {
   bool Flag(const std::string& name) const { return vm_[name].as<bool>(); }
   std::string Text(const std::string& name) const { return vm_[name].as<std::string>(); }
   std::uint64_t Unsigned(const std::string& name) const { return vm_[name].as<std::uint64_t>(); }
+  // The values of a TextList option (empty when not given).
+  std::vector<std::string> TextList(const std::string& name) const {
+    return Has(name) ? vm_[name].as<std::vector<std::string>>() : std::vector<std::string>{};
+  }
   // Throw UsageError("--NAME must be in [low, high], got value") when out of range.
   int Integer(const std::string& name, int low, int high) const;
   double Real(const std::string& name, double low, double high) const;
