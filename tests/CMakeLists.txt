@@ -46,3 +46,12 @@ rfekit_add_test_suite(modal rfekit::modal)
 rfekit_add_test_suite(crane rfekit::crane)
 rfekit_add_test_suite(optim rfekit::optim)
 rfekit_add_test_suite(tools rfekit::cli)
+
+# A map file read back with h5py as a user's script would (docs/map.md): Debian's python3 with
+# python3-h5py, not whatever python3 comes first on PATH; skipped (77) without h5py.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME MapH5pyReadBack
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/map_h5py_check.py
+                   $<TARGET_FILE:rfekit> ${CMAKE_CURRENT_BINARY_DIR}/map_h5py)
+  set_tests_properties(MapH5pyReadBack PROPERTIES LABELS tools SKIP_RETURN_CODE 77)
+endif()
