@@ -16,13 +16,15 @@ case "$mode" in
 esac
 
 # Build tools, the libraries rfekit links (as listed in the README), the test and benchmark
-# frameworks, and gnuplot for the figures of the study.
+# frameworks, gnuplot for the figures of the study, HDF5 and OpenMPI for maps of base functions
+# (docs/map.md), and h5py/numpy for the test that reads a map as a user's script would.
 packages=(
   g++ cmake ninja-build
   libeigen3-dev libsuitesparse-dev libspectra-dev libboost-program-options-dev
   libtomlplusplus-dev libsundials-dev libnlopt-cxx-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  libhdf5-dev libopenmpi-dev openmpi-bin python3-h5py python3-numpy
 )
 
 missing=()

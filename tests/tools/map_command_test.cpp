@@ -17,6 +17,7 @@
 #include "tools/io/map_file.h"
 #include "tools/io/model_edit.h"
 #include "tools/io/model_file.h"
+#include "tools/io/plot.h"
 #include "tools/io/study_outputs.h"
 #include "tools/study/solve.h"
 
@@ -84,6 +85,13 @@ TEST(MapBuild, ANodeIsTheRunCaseOfItsModelToTheLastBit) {
       EXPECT_TRUE(rfekit::testing::SameBits(map.nodes[n].constraint_values[j], c.optimal.result.constraints[j].value));
       EXPECT_EQ(map.layout.constraint_names[j], c.optimal.result.constraints[j].name);
     }
+  }
+  // The page beside the map, with the figure of Omega* over the two axes when gnuplot is there.
+  const std::string html = Read(SerialMap().parent_path() / "map.html");
+  EXPECT_THAT(html, HasSubstr("Omega* over the grid"));
+  if (io::GnuplotAvailable()) {
+    EXPECT_TRUE(std::filesystem::exists(SerialMap().parent_path() / "map_figures" /
+                                        "omega_load.mass_deck.heave_amplitude.png"));
   }
   // Different conditions, different optima: the axis values reached the model.
   EXPECT_NE(map.nodes[0].objective_optimal, map.nodes[5].objective_optimal);

@@ -14,6 +14,7 @@
 #include "tools/io/input_error.h"
 #include "tools/io/map_file.h"
 #include "tools/io/output.h"
+#include "tools/io/plot.h"
 #include "tools/study/map.h"
 
 namespace rfekit::study {
@@ -260,6 +261,22 @@ TEST(MapNodeStore, KeepsNodesAndRefusesOtherSettings) {
   io::PrepareNodeStore(dir, "bbbb", {}, /*resume=*/false);  // a fresh build starts afresh
   EXPECT_TRUE(io::ReadNodeStore(dir, "bbbb", c.grid.NodeCount(), nullptr).empty());
   std::filesystem::remove_all(dir.parent_path());
+}
+
+TEST(MapFigures, GridScriptPrintsValuesAndCrossesMarkedNodes) {
+  io::GridPlotSpec spec;
+  spec.x = {1.0, 2.0, 1.0};
+  spec.y = {0.0, 0.0, 1.0};
+  spec.value = {1.5, std::numeric_limits<double>::quiet_NaN(), 2.5};
+  spec.marked = {0, 0, 1};
+  const std::string script = io::GnuplotGridScript(spec, "x.png");
+  EXPECT_THAT(script, HasSubstr("1 0 1.5 0\n"));
+  EXPECT_THAT(script, HasSubstr("1 1 2.5 1\n"));
+  EXPECT_THAT(script, ::testing::Not(HasSubstr("2 0 ")));  // NaN left out
+  EXPECT_THAT(script, HasSubstr("with labels"));
+  EXPECT_THAT(script, HasSubstr("infeasible"));
+  spec.value = {std::numeric_limits<double>::quiet_NaN()};
+  EXPECT_TRUE(io::GnuplotGridScript(spec, "x.png").empty());
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "tools/cli/progress.h"
 #include "tools/io/input_error.h"
 #include "tools/io/map_file.h"
+#include "tools/io/map_outputs.h"
 #include "tools/io/model_edit.h"
 #include "tools/io/model_file.h"
 #include "tools/io/output.h"
@@ -410,6 +411,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
   io::WriteMapFile(out, contents);
   std::error_code ignored;
   std::filesystem::remove_all(store, ignored);
+  for (const auto& w : io::WriteMapReport(contents, out)) progress.Message("warning: " + w);
 
   int ok = 0, feasible = 0, verified_feasible = 0;
   double best = INFINITY, worst = -INFINITY;
@@ -439,6 +441,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
   summary["ok"] = ok;
   summary["feasible"] = feasible;
   if (study.verify) summary["verification_feasible"] = verified_feasible;
+  summary["report"] = io::MapReportPath(out).string();
   summary["wall_seconds"] = wall;
   std::filesystem::path summary_path = out;
   summary_path.replace_extension(".json");
@@ -451,7 +454,8 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
   std::printf("%s* from %.5g to %.5g; %d of %lld feasible", name.c_str(), best, worst, feasible,
               static_cast<long long>(node_count));
   if (study.verify) std::printf(", %d satisfy the constraints on the full model", verified_feasible);
-  std::printf("\nwritten %s (summary %s)\n", out.string().c_str(), summary_path.string().c_str());
+  std::printf("\nwritten %s (summary %s, report %s)\n", out.string().c_str(),
+              summary_path.string().c_str(), io::MapReportPath(out).string().c_str());
   if (ok < node_count) {
     for (const auto& n : contents.nodes) {
       if (!n.ok) {

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <functional>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -59,11 +61,68 @@ std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png
   return s.str();
 }
 
+std::string GnuplotGridScript(const GridPlotSpec& spec, const std::filesystem::path& png) {
+  std::ostringstream s;
+  s << "set terminal pngcairo size " << spec.width << "," << spec.height
+    << " enhanced font 'Sans,11'\n";
+  s << "set output " << Quote(png.string()) << "\n";
+  s << "set title " << Quote(spec.title) << " noenhanced\n";
+  s << "set xlabel " << Quote(spec.x_label) << " noenhanced\nset ylabel " << Quote(spec.y_label)
+    << " noenhanced\n";
+  s << "set cblabel " << Quote(spec.value_label) << " noenhanced\n";
+  s << "set grid\nset key outside below\nset palette rgb 33,13,10\nset offsets graph 0.08, graph 0.08, graph 0.08, graph 0.08\n";
+  s << "$d << EOD\n";
+  bool any = false, any_marked = false;
+  for (size_t k = 0; k < spec.x.size() && k < spec.y.size() && k < spec.value.size(); ++k) {
+    if (!std::isfinite(spec.value[k])) continue;
+    const bool m = k < spec.marked.size() && spec.marked[k];
+    s << FormatDouble(spec.x[k]) << " " << FormatDouble(spec.y[k]) << " "
+      << FormatDouble(spec.value[k]) << " " << (m ? 1 : 0) << "\n";
+    any = true;
+    any_marked = any_marked || m;
+  }
+  s << "EOD\n";
+  if (!any) return {};
+  s << "plot $d using 1:2:3 with points pt 5 ps 6 lc palette notitle, \\\n"
+       "     $d using 1:2:(sprintf('%.4g', $3)) with labels offset 0,-2.2 notitle";
+  if (any_marked) {
+    s << ", \\\n     $d using 1:2:($4 > 0 ? 1 : 1/0) with points pt 2 ps 3 lw 2 lc rgb 'black' title "
+      << Quote(spec.marked_title);
+  }
+  s << "\nunset output\n";
+  return s.str();
+}
+
+namespace {
+
+// Runs gnuplot on `script(temporary)` and renames the temporary over `png` when it succeeds.
+bool RunGnuplot(const std::function<std::string(const std::filesystem::path&)>& script_for,
+                const std::filesystem::path& png, std::string* error);
+
+}  // namespace
+
 bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::string* error) {
   if (spec.series.empty()) {
     if (error) *error = "nothing to plot";
     return false;
   }
+  return RunGnuplot([&](const std::filesystem::path& tmp) { return GnuplotScript(spec, tmp); }, png,
+                    error);
+}
+
+bool RenderGridPlot(const GridPlotSpec& spec, const std::filesystem::path& png, std::string* error) {
+  if (GnuplotGridScript(spec, png).empty()) {
+    if (error) *error = "nothing to plot";
+    return false;
+  }
+  return RunGnuplot([&](const std::filesystem::path& tmp) { return GnuplotGridScript(spec, tmp); },
+                    png, error);
+}
+
+namespace {
+
+bool RunGnuplot(const std::function<std::string(const std::filesystem::path&)>& script_for,
+                const std::filesystem::path& png, std::string* error) {
   if (!GnuplotAvailable()) {
     if (error) *error = "gnuplot not found (install Debian's gnuplot-nox)";
     return false;
@@ -71,7 +130,7 @@ bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::str
   EnsureDirectory(png.parent_path());
   // gnuplot writes a temporary name in the destination folder; renamed when complete.
   const std::filesystem::path tmp = TemporaryPathFor(png);
-  const std::string script = GnuplotScript(spec, tmp);
+  const std::string script = script_for(tmp);
   // gnuplot runs as a child reading the script on stdin; the temporary and the child are
   // registered with the interrupt handler, so an interrupted run leaves neither behind.
   PendingTemporary pending(tmp);
@@ -128,5 +187,7 @@ bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::str
   }
   return true;
 }
+
+}  // namespace
 
 }  // namespace rfekit::io

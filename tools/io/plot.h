@@ -26,6 +26,19 @@ struct PlotSpec {
   int height = 520;  // px
 };
 
+// Values at the nodes of a grid in a plane (a map's Omega* over two axes): one coloured square
+// per node (colour scale of `value`), the value printed on it, and `marked` nodes crossed out
+// (e.g. infeasible). The grid may be non-uniform.
+struct GridPlotSpec {
+  std::string title;
+  std::string x_label, y_label, value_label;
+  std::vector<double> x, y, value;  // one per node; NaN values are left out
+  std::vector<char> marked;         // one per node (or empty)
+  std::string marked_title = "infeasible";
+  int width = 900;   // px
+  int height = 620;  // px
+};
+
 // True when a gnuplot executable is on PATH.
 bool GnuplotAvailable();
 
@@ -35,5 +48,9 @@ bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::str
 
 // The gnuplot script RenderPlot feeds to gnuplot (exposed for tests).
 std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png);
+
+// As RenderPlot, for a grid plot.
+bool RenderGridPlot(const GridPlotSpec& spec, const std::filesystem::path& png, std::string* error);
+std::string GnuplotGridScript(const GridPlotSpec& spec, const std::filesystem::path& png);
 
 }  // namespace rfekit::io
