@@ -97,6 +97,27 @@ TEST(MapBuild, ANodeIsTheRunCaseOfItsModelToTheLastBit) {
   EXPECT_NE(map.nodes[0].objective_optimal, map.nodes[5].objective_optimal);
 }
 
+TEST(MapBuild, VerifiedNodesCarryTheReplayOnTheFullModel) {
+  const auto dir = Folder("verified");
+  const auto r = RunRfekit("map build --axis load.mass=12000 " + kBudget + " --verify --out " +
+                           (dir / "map.h5").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("satisfy the constraints on the full model"));
+  const io::MapContents map = io::ReadMapFile(dir / "map.h5");
+  ASSERT_TRUE(map.verified);
+  const io::LoadedModel base = io::LoadBuiltinModel();
+  const io::LoadedModel node = io::LoadModelFromString(io::WithModelValue(base.text, base.source, "load.mass", 12000.0));
+  study::StudyOptions o;
+  o.boom = crane::BoomForm::kRigid;
+  o.max_evaluations = 30;
+  o.verify = true;
+  const study::CaseResult c = study::RunCase(study::Study{node.crane.get(), std::nullopt}, o);
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_TRUE(rfekit::testing::SameBits(map.nodes[0].verification_objective, c.verification.result.objective));
+  EXPECT_TRUE(rfekit::testing::SameBits(map.nodes[0].relative_difference, c.relative_difference));
+  EXPECT_EQ(map.nodes[0].verification_feasible, c.verification.result.feasible);
+}
+
 TEST(MapBuild, TwoThreadsWriteTheSameNumbersAsOne) {
   const auto dir = Folder("threads");
   const auto r = RunRfekit("map build " + kAxes + " " + kBudget + " --threads 2 --out " +
