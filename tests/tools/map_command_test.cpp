@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -31,9 +33,28 @@ using rfekit::testing::RunShell;
 const std::string kAxes = "--axis load.mass=8000,12000 --axis deck.heave_amplitude=0.5,1,1.5";
 const std::string kBudget = "--boom rigid --max-evaluations 30 --quiet";
 
+// The folders of this process, removed when its tests end.
+std::vector<std::filesystem::path>& Folders() {
+  static std::vector<std::filesystem::path> folders;
+  return folders;
+}
+
+class RemoveFolders : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ignored;
+    for (const auto& f : Folders()) std::filesystem::remove_all(f, ignored);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveFolders =
+    ::testing::AddGlobalTestEnvironment(new RemoveFolders);
+
+// Per process: ctest runs the tests of this file in parallel processes, each building its maps.
 std::filesystem::path Folder(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("rfekit_map_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rfekit_map_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
+  Folders().push_back(dir);
   std::filesystem::create_directories(dir);
   return dir;
 }

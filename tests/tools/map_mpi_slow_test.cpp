@@ -21,7 +21,7 @@ using rfekit::testing::RunShell;
 
 TEST(MapMpi, TwoRanksWriteTheSameNumbersAsOneProcess) {
   if (RunShell("command -v mpirun").exit_code != 0) GTEST_SKIP() << "mpirun is not installed";
-  const auto dir = std::filesystem::temp_directory_path() / "rfekit_map_mpi";
+  const auto dir = std::filesystem::temp_directory_path() / ("rfekit_map_mpi_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string args = "map build --axis load.mass=8000,10000,12000 --axis "

@@ -1,6 +1,8 @@
 // Maps of base functions, the library side (tools/study/map.h, tools/io/map_file.h): the grid's
 // node numbering, the multilinear stencil (exact for data linear in each axis, periodic phase
 // axes, points outside the grid), the HDF5 file written and read back, the node store.
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -204,7 +206,7 @@ io::MapContents SmallContents() {
 }
 
 TEST(MapFile, WritesAndReadsBackEveryNumber) {
-  const auto dir = std::filesystem::temp_directory_path() / "rfekit_map_file_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("rfekit_map_file_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const io::MapContents c = SmallContents();
   io::WriteMapFile(dir / "m.h5", c);
@@ -221,7 +223,7 @@ TEST(MapFile, WritesAndReadsBackEveryNumber) {
 }
 
 TEST(MapFile, ReadingSomethingElseNamesTheFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "rfekit_map_file_bad";
+  const auto dir = std::filesystem::temp_directory_path() / ("rfekit_map_file_bad_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   {
     std::ofstream(dir / "not.h5") << "not an HDF5 file\n";
@@ -238,7 +240,7 @@ TEST(MapFile, ReadingSomethingElseNamesTheFile) {
 }
 
 TEST(MapNodeStore, KeepsNodesAndRefusesOtherSettings) {
-  const auto dir = std::filesystem::temp_directory_path() / "rfekit_map_store_test" / "m.h5.nodes";
+  const auto dir = std::filesystem::temp_directory_path() / ("rfekit_map_store_test_" + std::to_string(::getpid())) / "m.h5.nodes";
   std::filesystem::remove_all(dir.parent_path());
   const io::MapContents c = SmallContents();
   io::PrepareNodeStore(dir, "aaaa", {{"axes", "x"}}, /*resume=*/false);
