@@ -14,6 +14,7 @@
 
 #include "crane/crane_definition.h"
 #include "tools/io/model_file.h"
+#include "tools/study/solve.h"
 
 namespace rfekit::cli {
 
@@ -88,5 +89,10 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
                               bool allow_full);
 
 int DefaultThreads();
+
+// `rfekit optimize --robust-phase K` (tools/cli/robust_phase_command.cpp): the worst case over K
+// start phases; `study` resolved.
+int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
+                   const study::StudyOptions& study);
 
 }  // namespace rfekit::cli

@@ -38,6 +38,10 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
       .Text("drive", "drive CSV to start from instead of the model's initial drive (on the "
                      "parameterisation's nodes, e.g. an earlier drive.csv)")
       .Flag("no-rigid", "skip the extra optimisation on the rigid boom (curve II)")
+      .Integer("robust-phase", "optimise the worst case of the objective over K evenly spaced "
+                               "start phases (0, 360/K, ... degrees) instead (docs/map.md)")
+      .Text("phase-key", "the model-file key of the phase --robust-phase varies", "deck.heave_phase")
+      .Integer("phase-grid", "phases the robust and the nominal drive are compared on", 36)
       .Text("out", "output folder", "out/optimize")
       .Flag("quiet", "no progress output on stderr");
   const auto parsed = ParseCommandLine("optimize", "[MODEL] [options]", options, args,
@@ -66,6 +70,10 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   if (!study.IsValid(&error)) throw UsageError(error);
   study::Study problem{file.crane.get(), std::nullopt};
   study = study::ResolveStudyOptions(problem, study);
+  if (parsed.Has("robust-phase")) {
+    if (parsed.Has("drive")) throw UsageError("--robust-phase starts from the model's drive: drop --drive");
+    return RunRobustPhase(parsed, file, study);
+  }
   std::string start_drive = "initial drive of the model";
   if (parsed.Has("drive")) {
     start_drive = parsed.Text("drive");

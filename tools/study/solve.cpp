@@ -15,8 +15,9 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Optimises `problem` from `x0` with the study's method, starts and threads.
-optim::MultiStartSummary Optimise(const CraneProblem& problem, const Eigen::VectorXd& x0,
+}  // namespace
+
+optim::MultiStartSummary Optimise(const optim::Problem& problem, const Eigen::VectorXd& x0,
                                   const StudyOptions& options, const std::string& stage) {
   optim::MinimizerOptions minimizer_options;
   minimizer_options.max_evaluations = options.max_evaluations;
@@ -41,8 +42,8 @@ optim::MultiStartSummary Optimise(const CraneProblem& problem, const Eigen::Vect
     control.progress = progress;
     optim::Summary run;
     const auto start = std::chrono::steady_clock::now();
-    minimizer->Minimize(problem.Problem(), x0, control, &run);
-    summary.start_points = {problem.Problem().Project(x0)};
+    minimizer->Minimize(problem, x0, control, &run);
+    summary.start_points = {problem.Project(x0)};
     summary.runs = {run};
     summary.best_start = 0;
     summary.best = run;
@@ -53,10 +54,12 @@ optim::MultiStartSummary Optimise(const CraneProblem& problem, const Eigen::Vect
     multi.starts = options.starts;
     multi.seed = options.seed;
     multi.threads = options.threads;
-    optim::MultiStart(problem.Problem(), *minimizer, x0, multi, &summary, progress);
+    optim::MultiStart(problem, *minimizer, x0, multi, &summary, progress);
   }
   return summary;
 }
+
+namespace {
 
 StudyRun SimulateDecision(const CraneProblem& problem, const crane::CraneModel& model,
                           const Eigen::VectorXd& decision, const crane::SimulationOptions& options,
@@ -194,7 +197,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
   }
 
   const auto optimise_start = std::chrono::steady_clock::now();
-  r.optimisation = Optimise(problem, x0, options, "optimising on " + reduced_name);
+  r.optimisation = Optimise(problem.Problem(), x0, options, "optimising on " + reduced_name);
   if (!r.optimisation.best.has_solution) {
     r.message = "the optimisation found no simulable drive: " + r.optimisation.best.message;
     return r;

@@ -120,6 +120,11 @@ StudyRun SimulateDrives(const crane::CraneModel& model, const crane::Criteria& c
                         std::vector<optim::DriveFunction> drives,
                         const crane::SimulationOptions& options, std::string name, bool record);
 
+// Optimises `problem` from `x0` with the options' method, budget, starts, seed and threads
+// (options resolved: ResolveStudyOptions); progress through options.progress under `stage`.
+optim::MultiStartSummary Optimise(const optim::Problem& problem, const Eigen::VectorXd& x0,
+                                  const StudyOptions& options, const std::string& stage);
+
 // The simulation options of a replay on the full model: the integrator it needs.
 crane::SimulationOptions FullModelSimulation(const crane::SimulationOptions& reduced);
 
