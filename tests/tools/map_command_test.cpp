@@ -166,8 +166,10 @@ TEST(MapBuild, AStoppedBuildResumesWithoutRecomputingAndWritesTheSameMap) {
 
 TEST(MapBuild, AKilledBuildResumesFromTheNodesItFinished) {
   const auto dir = Folder("killed");
-  const std::string build = "'" + std::string(RFEKIT_BINARY) + "' map build " + kAxes + " " +
-                            kBudget + " --threads 1 --out " + (dir / "map.h5").string();
+  // (Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string(...) here.)
+  std::string build = "'";
+  build += RFEKIT_BINARY;
+  build += "' map build " + kAxes + " " + kBudget + " --threads 1 --out " + (dir / "map.h5").string();
   const std::string nodes = (dir / "map.h5.nodes").string();
   // Start the build, kill it (SIGKILL: no clean-up at all) once two nodes are on disk.
   const auto k = RunShell("(" + build + " >/dev/null 2>&1 & pid=$!; i=0; "
