@@ -223,7 +223,10 @@ TEST(MapBuild, BadAxesExitTwoNamingTheAxis) {
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.axes;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "map.h5"));
-  const auto r = RunRfekit("map frobnicate");
+  auto r = RunRfekit("map build --axis load.mass=8000 " + kBudget + " --out " + (dir / "map.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--out names the map file"));
+  r = RunRfekit("map frobnicate");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("unknown subcommand 'frobnicate'"));
 }

@@ -297,6 +297,10 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
   const std::string settings_hash =
       study::HashText(file.text + "\n" + axes_json.dump() + "\n" + options_json.dump() + "\n" + kVersion);
   const std::filesystem::path out = parsed.Text("out");
+  if (out.extension() == ".json" || out.extension() == ".html" || out.filename().empty()) {
+    // The summary and the report take the map's name with these extensions.
+    throw UsageError("--out names the map file (e.g. map.h5), got '" + out.string() + "'");
+  }
   const std::filesystem::path store = io::NodeStoreFolder(out);
   const std::int64_t node_count = grid.NodeCount();
 
