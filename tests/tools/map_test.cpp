@@ -277,6 +277,8 @@ TEST(MapFigures, GridScriptPrintsValuesAndCrossesMarkedNodes) {
   EXPECT_THAT(script, ::testing::Not(HasSubstr("2 0 ")));  // NaN left out
   EXPECT_THAT(script, HasSubstr("with labels"));
   EXPECT_THAT(script, HasSubstr("infeasible"));
+  // Only the marked nodes are crossed (column 4 selects them; 1/0 leaves a point out).
+  EXPECT_THAT(script, HasSubstr("using 1:($4 > 0 ? $2 : 1/0) with points"));
   spec.value = {std::numeric_limits<double>::quiet_NaN()};
   EXPECT_TRUE(io::GnuplotGridScript(spec, "x.png").empty());
 }

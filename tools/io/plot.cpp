@@ -70,7 +70,7 @@ std::string GnuplotGridScript(const GridPlotSpec& spec, const std::filesystem::p
   s << "set xlabel " << Quote(spec.x_label) << " noenhanced\nset ylabel " << Quote(spec.y_label)
     << " noenhanced\n";
   s << "set cblabel " << Quote(spec.value_label) << " noenhanced\n";
-  s << "set grid\nset key outside below\nset palette rgb 33,13,10\nset offsets graph 0.08, graph 0.08, graph 0.08, graph 0.08\n";
+  s << "set grid\nset key above\nset palette rgb 33,13,10\nset offsets graph 0.08, graph 0.08, graph 0.08, graph 0.08\n";
   s << "$d << EOD\n";
   bool any = false, any_marked = false;
   for (size_t k = 0; k < spec.x.size() && k < spec.y.size() && k < spec.value.size(); ++k) {
@@ -86,7 +86,7 @@ std::string GnuplotGridScript(const GridPlotSpec& spec, const std::filesystem::p
   s << "plot $d using 1:2:3 with points pt 5 ps 6 lc palette notitle, \\\n"
        "     $d using 1:2:(sprintf('%.4g', $3)) with labels offset 0,-2.2 notitle";
   if (any_marked) {
-    s << ", \\\n     $d using 1:2:($4 > 0 ? 1 : 1/0) with points pt 2 ps 3 lw 2 lc rgb 'black' title "
+    s << ", \\\n     $d using 1:($4 > 0 ? $2 : 1/0) with points pt 2 ps 3 lw 2 lc rgb 'black' title "
       << Quote(spec.marked_title);
   }
   s << "\nunset output\n";
