@@ -2,7 +2,8 @@
 #   rfekit::study  tools/study/  the studies as a library (optimise + verify, reduction, bench); no I/O
 #   rfekit::io     tools/io/     model files and the crane-kind registry, outputs, plots, reports
 #   rfekit::cli    tools/cli/    the `rfekit` command line (option parsing, calls, messages)
-# and the `rfekit` executable (tools/cli/main.cpp).
+# and the `rfekit` executable (tools/cli/main.cpp); beside the CLI, the Python module
+#   tools/python/  `import rfekit` (pybind11), built with RFEKIT_BUILD_PYTHON
 
 file(GLOB RFEKIT_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
 add_library(rfekit_study ${RFEKIT_STUDY_SOURCES})
@@ -27,9 +28,14 @@ target_link_libraries(rfekit_io PUBLIC rfekit::study tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PRIVATE rfekit_options)
 rfekit_module_includes(rfekit_io tools/io)
 # Map files (tools/io/map_file.cpp) use the HDF5 C API; Debian's serial flavour is enough (only
-# one process writes a map file).
-target_link_libraries(rfekit_io PRIVATE hdf5::hdf5)
-target_include_directories(rfekit_io PUBLIC ${PROJECT_BINARY_DIR}/generated)
+# one process writes a map file). Linked by path, not through FindHDF5's target, so that the
+# installed package (cmake/rfekit_install.cmake) needs no find_dependency(HDF5): FindHDF5 wants a
+# C compiler, which a C++ consumer need not enable.
+target_include_directories(rfekit_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(rfekit_io PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(rfekit_io PRIVATE ${HDF5_C_LIBRARIES})
+target_include_directories(rfekit_io PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                                            $<INSTALL_INTERFACE:${RFEKIT_INSTALL_INCLUDEDIR}>)
 
 file(GLOB RFEKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM RFEKIT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
@@ -46,3 +52,8 @@ endif()
 
 add_executable(rfekit cli/main.cpp)
 target_link_libraries(rfekit PRIVATE rfekit::cli rfekit_options)
+
+# The Python module `rfekit` (docs/python.md): on top of rfekit::io, beside the CLI (not on it).
+if(RFEKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

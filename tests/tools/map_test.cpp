@@ -210,7 +210,9 @@ TEST(MapFile, WritesAndReadsBackEveryNumber) {
   std::filesystem::remove_all(dir);
   const io::MapContents c = SmallContents();
   io::WriteMapFile(dir / "m.h5", c);
-  EXPECT_FALSE(std::filesystem::exists(io::TemporaryPathFor(dir / "m.h5")));
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename(), "m.h5") << "a temporary was left behind";
+  }
   const io::MapContents r = io::ReadMapFile(dir / "m.h5");
   testing::ExpectSameMap(c, r);
   EXPECT_EQ(r.model_text, c.model_text);

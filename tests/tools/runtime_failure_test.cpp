@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 
 namespace rfekit::cli {
@@ -42,10 +43,7 @@ fs::path FreshDir(const std::string& name) {
   return dir;
 }
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using rfekit::testing::ReadAll;
 
 std::map<std::string, std::string> ReadFolder(const fs::path& dir) {
   std::map<std::string, std::string> files;
@@ -198,7 +196,10 @@ void KillSweep(bool check_figures) {
   const pid_t ref = Spawn(ShortStudy(reference_dir));
   int status = 0;
   ASSERT_EQ(::waitpid(ref, &status, 0), ref);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  // 8 evaluations may leave the optimum infeasible (exit code 3): the outputs are written all the
+  // same, which is what the sweep needs.
+  ASSERT_TRUE(WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3)) << status;
+  const int reference_status = status;
   const double duration = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto reference = ReadFolder(reference_dir);
   ASSERT_GE(reference.size(), 5u);
@@ -224,8 +225,10 @@ void KillSweep(bool check_figures) {
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "terminated by signal " << WTERMSIG(status);
     const int code = WEXITSTATUS(status);
-    EXPECT_TRUE(code == 0 || code == 128 + signal_number) << code;
-    if (code != 0) ++killed;
+    // Finished (0, or 3: the 8-evaluation optimum may be infeasible) or killed.
+    const int finished = WEXITSTATUS(reference_status);
+    EXPECT_TRUE(code == finished || code == 128 + signal_number) << code;
+    if (code != finished) ++killed;
 
     for (const auto& [name, content] : ReadFolder(out)) {
       if (IsTemporary(name)) {

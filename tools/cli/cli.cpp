@@ -38,7 +38,9 @@ void PrintMainHelp(std::ostream& out) {
   }
   out << "\n'rfekit <command> --help' describes each command's options.\n"
          "Exit codes: 0 success, 1 a run that failed (divergence, solver failure),\n"
-         "2 bad usage or bad input.\n";
+         "2 bad usage or bad input, 3 outputs written but the result fails a check\n"
+         "(an infeasible optimum, a verification that violates a constraint or differs\n"
+         "from the reduced model by more than --verify-tolerance): read the message.\n";
 }
 
 }  // namespace
@@ -57,12 +59,19 @@ int RunCli(const std::vector<std::string>& args) {
     std::cout << "rfekit " << kVersion << "\n";
     return kExitSuccess;
   }
+  // The British spellings the docs use are aliases.
+  const std::string name = first == "optimise" ? "optimize" : first;
   const Command* command = nullptr;
+  std::vector<std::string> names;
   for (const auto& c : Commands()) {
-    if (c.name == first) command = &c;
+    if (c.name == name) command = &c;
+    names.push_back(c.name);
   }
   if (command == nullptr) {
     std::cerr << "rfekit: error: unknown command '" << first << "'\n";
+    const std::string hint = io::NearestNameHint(first, names, "commands");
+    if (!hint.empty()) std::cerr << "  hint: " << hint << "\n";
+    std::cerr << "\n";
     PrintMainHelp(std::cerr);
     return kExitBadInput;
   }

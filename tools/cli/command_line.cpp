@@ -1,12 +1,15 @@
 #include "tools/cli/command_line.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <thread>
 
 #include "tools/cli/cli.h"
 #include "tools/io/input_error.h"
+#include "tools/io/output.h"
+#include "tools/io/plausibility.h"
 
 namespace rfekit::cli {
 
@@ -52,7 +55,8 @@ OptionSet& OptionSet::Unsigned(const std::string& name, const std::string& help,
 OptionSet& OptionSet::Real(const std::string& name, const std::string& unit,
                            const std::string& help, std::optional<double> fallback) {
   auto* v = po::value<double>();
-  if (fallback) v->default_value(*fallback);
+  // Shown as written ("0.1"), not as Boost's 17 digits ("0.10000000000000001").
+  if (fallback) v->default_value(*fallback, io::FormatNumber(*fallback));
   const std::string text = help + (unit == "-" ? "" : " [" + unit + "]");
   description_.add_options()(name.c_str(), v, text.c_str());
   expected_[name] = unit == "-" ? "a number" : "a number (" + unit + ")";
@@ -93,7 +97,8 @@ ParsedCommandLine ParseCommandLine(const std::string& command, const std::string
                                    const OptionSet& options, const std::vector<std::string>& args,
                                    const std::string& example) {
   po::options_description all("options");
-  all.add_options()("help,h", "print this help and exit");
+  all.add_options()("help,h", "print this help and exit")(
+      "strict", po::bool_switch(), "plausibility warnings of the model file are errors (exit 2)");
   all.add(options.description());
   po::options_description hidden;
   hidden.add_options()("model", po::value<std::string>(), "model file");
@@ -139,7 +144,14 @@ void RequireRange(const std::string& option, double value, double low, double hi
 }
 
 io::LoadedModel LoadCommandModel(const ParsedCommandLine& parsed) {
-  return parsed.model ? io::LoadModel(*parsed.model) : io::LoadBuiltinModel();
+  io::LoadedModel model = parsed.model ? io::LoadModel(*parsed.model) : io::LoadBuiltinModel();
+  // Valid but implausible values (a unit mistake, usually) before any work: warnings, or with
+  // --strict the first one as an error.
+  if (parsed.Flag("strict")) io::RequirePlausible(model);
+  for (const auto& warning : io::PlausibilityWarnings(model)) {
+    std::fprintf(stderr, "%s\n", warning.c_str());
+  }
+  return model;
 }
 
 std::string ParseVariant(const crane::CraneDefinition& crane, const std::string& text) {
@@ -192,6 +204,29 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
+}
+
+void CheckOutputFolder(const std::string& option, const std::filesystem::path& folder) {
+  try {
+    io::CheckWritableDirectory(folder);
+  } catch (const std::runtime_error& e) {
+    throw UsageError("--" + option + " '" + folder.string() + "' cannot be used: " + e.what());
+  }
+}
+
+int ReportFailedChecks(const std::string& command, const std::vector<study::FailedCheck>& failed) {
+  std::fflush(stdout);  // after the run's own summary lines
+  for (const auto& f : failed) {
+    std::fprintf(stderr, "rfekit %s: check failed (%s): %s\n", command.c_str(), f.check.c_str(),
+                 f.message.c_str());
+    if (!f.cause.empty()) std::fprintf(stderr, "  likely cause: %s\n", f.cause.c_str());
+  }
+  if (failed.empty()) return kExitSuccess;
+  std::fprintf(stderr,
+               "rfekit %s: the outputs are written, but the result failed %zu check(s): do not "
+               "use it as a good result (exit code 3)\n",
+               command.c_str(), failed.size());
+  return kExitCheckFailed;
 }
 
 }  // namespace rfekit::cli

@@ -5,6 +5,7 @@
 // "--dt expects a number (s), got 'abc'").
 
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "crane/crane_definition.h"
 #include "tools/io/model_file.h"
+#include "tools/study/checks.h"
 #include "tools/study/solve.h"
 
 namespace rfekit::cli {
@@ -89,6 +91,15 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
                               bool allow_full);
 
 int DefaultThreads();
+
+// Checks before any work that the folder of option `option` (e.g. "out") can be written, creating
+// it when missing; UsageError naming the option, the folder and the reason otherwise (exit 2).
+void CheckOutputFolder(const std::string& option, const std::filesystem::path& folder);
+
+// After the outputs are written: prints each failed check on stderr ("rfekit COMMAND: check
+// failed: ...", with its likely cause) and returns kExitCheckFailed, or kExitSuccess when none
+// failed.
+int ReportFailedChecks(const std::string& command, const std::vector<study::FailedCheck>& failed);
 
 // `rfekit optimize --robust-phase K` (tools/cli/robust_phase_command.cpp): the worst case over K
 // start phases; `study` resolved.

@@ -301,6 +301,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
     // The summary and the report take the map's name with these extensions.
     throw UsageError("--out names the map file (e.g. map.h5), got '" + out.string() + "'");
   }
+  CheckOutputFolder("out", out.has_parent_path() ? out.parent_path() : std::filesystem::path("."));
   const std::filesystem::path store = io::NodeStoreFolder(out);
   const std::int64_t node_count = grid.NodeCount();
 
@@ -486,6 +487,7 @@ int RunMapQuery(const std::vector<std::string>& args) {
   if (!parsed.model) throw UsageError("the map file (MAP.h5) is missing");
   const auto start = std::chrono::steady_clock::now();
   const io::MapContents map = io::ReadMapFile(*parsed.model);
+  CheckOutputFolder("out", parsed.Text("out"));
   const study::MapGrid& grid = map.grid;
 
   std::map<std::string, double> at;

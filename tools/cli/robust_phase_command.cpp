@@ -57,6 +57,7 @@ int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
   robust.phases = parsed.Integer("robust-phase", 2, 360);
   robust.distribution_phases = parsed.Integer("phase-grid", 2, 3600);
   const std::string key = parsed.Text("phase-key");
+  CheckOutputFolder("out", parsed.Text("out"));
   std::string error;
   if (!robust.IsValid(&error)) throw UsageError(error);
   // Every phase the runs will use makes a valid model (the model file's messages otherwise).

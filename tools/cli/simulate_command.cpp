@@ -2,6 +2,7 @@
 // of any kind with a given drive (default: the model's initial drive), writing trajectory.csv and
 // summary.json (docs/architecture.md).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "crane/simulator.h"
@@ -62,30 +63,17 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
   } else {
     form = ParseForm(parsed, crane, /*allow_full=*/true);
   }
-  // A drive file that records its variant is run in it unless --variant says otherwise (and a
-  // contradicting --variant is refused when the file is read).
-  std::string variant = parsed.Text("variant");
-  if (variant.empty() && parsed.Has("drive")) {
-    const io::DriveCsv meta = io::ReadDriveCsvMetadata(parsed.Text("drive"));
-    if (meta.kind.empty() || meta.kind == crane.Kind()) variant = meta.variant;
-  }
-  form.variant = ParseVariant(crane, variant);
+  const std::filesystem::path drive_file = parsed.Has("drive") ? parsed.Text("drive") : "";
+  form.variant = ParseVariant(crane, io::SimulationVariant(crane, parsed.Text("variant"), drive_file));
 
+  CheckOutputFolder("out", parsed.Text("out"));
   const auto start = std::chrono::steady_clock::now();
   const auto model = crane.Build(form);
   const crane::DriveProblem problem = crane.Problem(*model);
-  std::vector<optim::DriveFunction> drives;
-  std::string drive_source = "initial drive of the model";
-  if (parsed.Has("drive")) {
-    drive_source = parsed.Text("drive");
-    const io::DriveCsv csv =
-        io::ReadDriveCsv(drive_source, io::ChannelNames(problem.parameterisation), crane.Kind(),
-                         form.variant);
-    io::CheckCoversLayouts(csv, problem.parameterisation);
-    drives = io::DrivesFromCsv(csv, problem.parameterisation);
-  } else {
-    drives = problem.parameterisation.Build(problem.initial_decision);
-  }
+  std::vector<optim::DriveFunction> drives =
+      io::SimulationDrives(crane, problem, form.variant, drive_file);
+  const std::string drive_source =
+      parsed.Has("drive") ? parsed.Text("drive") : "initial drive of the model";
   // An RK4 step above the stability limit of the model's highest frequency is reported before
   // integrating (the simulator makes the same test).
   const bool explicit_rk4 = simulation.integrator == crane::IntegratorKind::kRk4 ||
@@ -111,8 +99,14 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
                                 {"elements", model->Elements()},
                                 {"integrator", parsed.Text("integrator")},
                                 {"dt", dt}}};
-  const nlohmann::json summary =
+  nlohmann::json summary =
       io::SimulationSummaryJson(run, *model, command, drive_source, provenance, wall);
+  // verify: the replay must satisfy the constraints (exit code 3 otherwise).
+  std::vector<study::FailedCheck> failed;
+  if (verify && run.result.ok) {
+    failed = study::CheckReplay(run.result.constraints, model->Name());
+    summary["checks"] = io::FailedChecksJson(failed, std::nan(""));
+  }
 
   // A failed run writes nothing: earlier results in --out stay intact.
   if (!run.result.ok) throw RunError("simulation failed: " + run.result.integration.message);
@@ -127,7 +121,7 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
                 run.result.integrator.c_str(), run.result.dof, run.result.BriefReport().c_str(),
                 (out / "summary.json").string().c_str());
   }
-  return kExitSuccess;
+  return ReportFailedChecks(command, failed);
 }
 
 }  // namespace

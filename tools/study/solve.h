@@ -11,6 +11,7 @@
 // RunCase is a pure function of its inputs (the crane definition and the options): a sweep gives
 // the same numbers however its cases are split over threads, processes or machines.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "crane/trajectory.h"
 #include "optim/drive_function.h"
 #include "optim/multi_start.h"
+#include "tools/study/checks.h"
 #include "tools/study/crane_problem.h"
 
 namespace rfekit::study {
@@ -45,10 +47,18 @@ struct StudyOptions {
   double initial_step = 0.1;     // initial step as a fraction of each variable's range, (0, 1]
   int full_elements = 0;         // sdes of the RFE boom of every form; 0 = the model file's
   bool verify = true;            // replay the optimum on the full model
+  // The replay's objective must lie within this relative difference of the reduced model's
+  // (check verification_agreement, tools/study/checks.h), > 0.
+  double verify_tolerance = kDefaultVerifyTolerance;
   bool optimise_rigid_too = true;  // Solve: also optimise on m = 0 (the paper's curve II)
   ProblemOptions problem;          // penalty weight, integrator of the candidates
   // Progress (called serialised): stage name, evaluations so far, best penalised value.
   std::function<void(const std::string& stage, int evaluations, double best)> progress;
+  // Cancellation (Ctrl-C in the Python API): when it reads true, the simulation in flight ends
+  // at its next step, the optimisers return after the candidates in flight, and the result says
+  // ok = false, stopped, "stopped". Null = never stopped. Must outlive the call; another thread
+  // may set it at any time. Overrides problem.simulation.stop.
+  const std::atomic<bool>* stop = nullptr;
 
   // False (with a message naming the field, its value and the rule) when unusable.
   bool IsValid(std::string* error) const;
@@ -74,6 +84,7 @@ struct StudyRun {
 // The outcome of one case: the optimisation on the reduced model and its verification.
 struct CaseResult {
   bool ok = false;
+  bool stopped = false;  // ended by StudyOptions::stop (then !ok, message "stopped")
   std::string message = "RunCase was not called";  // why not ok
   std::string variant;
   optim::DriveParameterisation parameterisation;  // the drives' nodes, units and end conditions
@@ -102,6 +113,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& options, bool record_
 
 struct StudySummary {
   bool ok = false;
+  bool stopped = false;  // ended by StudyOptions::stop (then !ok, message "stopped")
   std::string message = "Solve was not called";
   StudyOptions options;  // resolved (ResolveStudyOptions)
   std::string kind, variant;
@@ -109,6 +121,9 @@ struct StudySummary {
   CaseResult main;            // the reduced model's optimisation and the verification
   StudyRun rigid_optimal;     // the optimum on the rigid boom (empty name when not run)
   optim::MultiStartSummary rigid_optimisation;
+  // The checks of the main case that failed (CheckCase with options.verify_tolerance): a
+  // finished study whose result must not be read as a good one (exit code 3 of the CLI).
+  std::vector<FailedCheck> failed_checks;
   double wall_seconds = 0.0;
 };
 
