@@ -1,7 +1,7 @@
 // `mpirun -np 2 rfekit map build` (docs/map.md): two ranks split the nodes (node % 2), rank 0
-// gathers them and writes the same numbers as a serial build. Skipped only when mpirun is absent
-// or this rfekit was built without MPI. (A slow suite: OpenMPI under the sanitizers reports its
-// own allocations.)
+// gathers them and writes the same numbers as a serial build; a binary built without MPI refuses
+// with a clear message. Skipped only when mpirun is absent. (A slow suite: OpenMPI under the
+// sanitizers reports its own allocations.)
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -32,8 +32,11 @@ TEST(MapMpi, TwoRanksWriteTheSameNumbersAsOneProcess) {
   const std::string root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
   const auto mpi = RunShell("mpirun --oversubscribe" + root + " -np 2 '" + RFEKIT_BINARY + "' " +
                             args + (dir / "mpi.h5").string());
-  if (mpi.exit_code == 2 && mpi.output.find("built without MPI") != std::string::npos) {
-    GTEST_SKIP() << "this rfekit was built without MPI";
+  if (mpi.output.find("built without MPI") != std::string::npos) {
+    // A build without MPI (-DRFEKIT_WITH_MPI=OFF or no libopenmpi-dev) must refuse clearly.
+    EXPECT_EQ(mpi.exit_code, 2) << mpi.output;
+    EXPECT_THAT(mpi.output, HasSubstr("install libopenmpi-dev and rebuild"));
+    return;
   }
   ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
   EXPECT_THAT(mpi.output, HasSubstr("on 2 rank(s)"));
