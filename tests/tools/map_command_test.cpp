@@ -223,7 +223,12 @@ TEST(MapBuild, BadAxesExitTwoNamingTheAxis) {
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.axes;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "map.h5"));
-  auto r = RunRfekit("map build --axis load.mass=8000 " + kBudget + " --out " + (dir / "map.json").string());
+  // An implausible axis value is warned about at the axis, an error with --strict.
+  auto r = RunRfekit("map build --axis load.mass=15,8000 " + kBudget + " --strict" + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("[--axis load.mass = 15]"));
+  EXPECT_THAT(r.output, HasSubstr("is it in tonnes?"));
+  r = RunRfekit("map build --axis load.mass=8000 " + kBudget + " --out " + (dir / "map.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("--out names the map file"));
   r = RunRfekit("map frobnicate");

@@ -2,6 +2,7 @@
 // one optimisation per node of a tensor grid of model-file values, on threads and (when built
 // with MPI) under mpirun, resumable, stored in one HDF5 file.
 // rfekit map query MAP.h5 --at KEY=V ...: the drive interpolated between the nodes, simulated.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,7 @@
 #include "tools/io/model_edit.h"
 #include "tools/io/model_file.h"
 #include "tools/io/output.h"
+#include "tools/io/plausibility.h"
 #include "tools/io/study_outputs.h"
 #include "tools/study/map.h"
 #include "tools/study/solve.h"
@@ -262,11 +264,19 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
   if (grid.axes.empty()) throw UsageError("at least one --axis KEY=V1,V2,... is needed");
   std::string error;
   if (!grid.IsValid(&error)) throw UsageError("--axis " + error);
-  // Every axis value, applied alone, must make a valid model: the model file's own messages.
+  // Every axis value, applied alone, must make a valid model: the model file's own messages; its
+  // plausibility warnings beyond the model's own are shown (errors with --strict).
+  const std::vector<std::string> base_warnings = io::PlausibilityWarnings(file);
   for (const auto& a : grid.axes) {
     for (const double v : a.values) {
       const std::string text = io::WithModelValue(file.text, file.source, a.key, v);
-      io::LoadModelFromString(text, file.source + " [--axis " + a.key + " = " + io::FormatDouble(v) + "]");
+      const io::LoadedModel edited = io::LoadModelFromString(
+          text, file.source + " [--axis " + a.key + " = " + io::FormatDouble(v) + "]");
+      if (parsed.Flag("strict")) io::RequirePlausible(edited);
+      for (const std::string& w : io::PlausibilityWarnings(edited)) {
+        const bool known = std::find(base_warnings.begin(), base_warnings.end(), w) != base_warnings.end();
+        if (!known && mpi.rank() == 0) std::fprintf(stderr, "%s\n", w.c_str());
+      }
     }
   }
 
