@@ -67,9 +67,16 @@ TEST(RobustPhaseCommand, ReportsBothDrivesOverThePhaseGrid) {
   std::filesystem::remove_all(dir);
   const auto r = RunRfekit("optimize --robust-phase 2 --phase-grid 4 --boom rigid --max-evaluations 20 "
                            "--threads 1 --quiet --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(dir / "summary.json");
   const auto s = nlohmann::json::parse(in);
+  // Exit 3 exactly when the robust drive is infeasible at a design phase (so few evaluations
+  // may leave it so), with the check named.
+  const bool feasible = s["robust"]["feasible_at_every_design_phase"].get<bool>();
+  ASSERT_EQ(r.exit_code, feasible ? 0 : 3) << r.output;
+  EXPECT_EQ(s["checks"].size(), feasible ? 0u : 1u);
+  if (!feasible) {
+    EXPECT_THAT(r.output, HasSubstr("check failed (robust_feasible)"));
+  }
   const auto& design = s["robust"]["design_phases"];
   ASSERT_EQ(design.size(), 2u);
   EXPECT_EQ(design[1]["phase_degrees"], 180.0);

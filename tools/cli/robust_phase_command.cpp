@@ -12,6 +12,7 @@
 #include "tools/io/output.h"
 #include "tools/io/plot.h"
 #include "tools/io/study_outputs.h"
+#include "tools/study/checks.h"
 #include "tools/study/robust_phase.h"
 
 namespace rfekit::cli {
@@ -140,6 +141,28 @@ int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
                              {"nominal", spread(ns, static_cast<int>(r.nominal_grid.size()))},
                              {"robust_runs", RunsJson(r.robust_grid)},
                              {"nominal_runs", RunsJson(r.nominal_grid)}};
+  // The check a user relies on (exit code 3, as `rfekit optimize`): the robust drive satisfies
+  // every constraint at every design phase.
+  std::vector<study::FailedCheck> failed;
+  if (!r.robust_feasible) {
+    std::string phases;
+    for (const auto& d : r.robust_design) {
+      if (!d.feasible) phases += (phases.empty() ? "" : ", ") + io::FormatDouble(d.phase) + " deg";
+    }
+    std::string cause;
+    for (const auto& bound : study::ActiveDriveBounds(r.parameterisation, r.robust_decision)) {
+      cause += (cause.empty() ? "" : "; ") + bound;
+    }
+    cause += std::string(cause.empty() ? "" : "; ") +
+             "a worst case over several phases may need another method (--method slsqp) or a "
+             "larger --max-evaluations";
+    failed.push_back({"robust_feasible",
+                      "the robust drive violates a constraint at the design phase(s) " + phases, cause});
+  }
+  summary["checks"] = nlohmann::json::array();
+  for (const auto& f : failed) {
+    summary["checks"].push_back({{"check", f.check}, {"message", f.message}, {"cause", f.cause}});
+  }
   summary["wall_seconds"] = r.wall_seconds;
   io::WriteJsonAtomically(out / "summary.json", summary);
   if (!quiet) {
@@ -158,7 +181,7 @@ int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
     std::printf("outputs in %s (drive.csv, nominal_drive.csv, phases.csv, phases.png, summary.json)\n",
                 out.string().c_str());
   }
-  return kExitSuccess;
+  return ReportFailedChecks("optimize", failed);
 }
 
 }  // namespace rfekit::cli
