@@ -24,7 +24,11 @@ points = [(9000, 0.75), (11000, 1.25), (9000, 1.25), (11000, 0.75), (9500, 1.1),
 
 
 def run(args):
-    return subprocess.run([rfekit] + args, check=True, capture_output=True, text=True).stdout
+    # Exit 3: finished, outputs written, the drive infeasible (reported in summary.json).
+    r = subprocess.run([rfekit] + args, capture_output=True, text=True)
+    if r.returncode not in (0, 3):
+        raise RuntimeError("rfekit %s: exit %d\n%s" % (" ".join(args), r.returncode, r.stderr))
+    return r.stdout
 
 
 def build(name, axes):

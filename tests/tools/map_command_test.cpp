@@ -241,8 +241,9 @@ TEST(MapQuery, AtANodeItReturnsThatNodesDrive) {
   const auto dir = Folder("query_node");
   const auto r = RunRfekit("map query " + SerialMap().string() +
                            " --at load.mass=12000 --at deck.heave_amplitude=1 --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
   const study::MapNodeResult& node = map.nodes[4];  // (12000, 1)
+  // Exit 3 exactly when the drive is infeasible: here the node's own feasibility.
+  ASSERT_EQ(r.exit_code, node.feasible ? 0 : 3) << r.output;
   // The same simulation of the same decision: the node's optimum to the last bit.
   const auto summary = nlohmann::json::parse(Read(dir / "summary.json"));
   EXPECT_TRUE(rfekit::testing::SameBits(summary["interpolated"]["objective"].get<double>(),
@@ -265,9 +266,12 @@ TEST(MapQuery, BetweenNodesItReportsTheSurroundingOptimaAndRefines) {
   const auto r = RunRfekit("map query " + SerialMap().string() +
                            " --at load.mass=10000 --at deck.heave_amplitude=0.75 --refine "
                            "--threads 1 --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("surrounding node optima"));
   const auto summary = nlohmann::json::parse(Read(dir / "summary.json"));
+  // With --refine the check is on the refined drive.
+  const bool feasible = summary["refined"]["feasible"].get<bool>();
+  ASSERT_EQ(r.exit_code, feasible ? 0 : 3) << r.output;
+  EXPECT_EQ(summary["checks"].size(), feasible ? 0u : 1u);
   ASSERT_EQ(summary["nodes"].size(), 4u);
   double weights = 0.0;
   for (const auto& n : summary["nodes"]) weights += n["weight"].get<double>();

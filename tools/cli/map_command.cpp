@@ -29,6 +29,7 @@
 #include "tools/io/output.h"
 #include "tools/io/plausibility.h"
 #include "tools/io/study_outputs.h"
+#include "tools/study/checks.h"
 #include "tools/study/map.h"
 #include "tools/study/solve.h"
 
@@ -608,6 +609,23 @@ int RunMapQuery(const std::vector<std::string>& args) {
                   n["feasible"].get<bool>() ? "" : " (infeasible)");
     }
   }
+  // The check a user relies on (exit code 3, as `rfekit optimize`): the drive to use — the
+  // refined one with --refine, else the interpolated one — satisfies every constraint.
+  std::vector<study::FailedCheck> failed;
+  const auto check = [&](const std::string& check_name, const std::string& what,
+                         const crane::SimulationResult& result, const std::string& cause) {
+    if (result.feasible) return;
+    std::string violated;
+    for (const auto& v : study::ViolatedConstraints(result.constraints)) {
+      violated += (violated.empty() ? "" : "; ") + v;
+    }
+    failed.push_back({check_name, what + " violates a constraint: " + violated, cause});
+  };
+  if (!parsed.Flag("refine")) {
+    check("interpolated_feasible", "the interpolated drive", run.result,
+          "the drive is interpolated between the optima around the point, which does not keep "
+          "state constraints (docs/map.md); --refine optimises from it, a finer grid helps");
+  }
   if (parsed.Flag("refine")) {
     study::StudyOptions refine = study;
     refine.verify = false;
@@ -628,6 +646,9 @@ int RunMapQuery(const std::vector<std::string>& args) {
     summary["refined"]["evaluations"] = c.optimisation.total_evaluations;
     summary["refined"]["objective_difference"] = difference_objective;
     summary["refined"]["relative_difference"] = difference_objective / c.optimal.result.objective;
+    check("refined_feasible", "the refined drive", c.optimal.result,
+          "more evaluations (the map's --max-evaluations) or another --method may reach a "
+          "feasible drive");
     if (!parsed.Flag("quiet")) {
       std::printf("refined from the interpolated drive: %s %.6g (%s, %d evaluations); the "
                   "interpolated drive is %.4g (%.3g %%) above it\n",
@@ -637,10 +658,14 @@ int RunMapQuery(const std::vector<std::string>& args) {
                   100.0 * difference_objective / c.optimal.result.objective);
     }
   }
+  summary["checks"] = nlohmann::json::array();
+  for (const auto& f : failed) {
+    summary["checks"].push_back({{"check", f.check}, {"message", f.message}, {"cause", f.cause}});
+  }
   summary["wall_seconds"] = SecondsSince(start);
   io::WriteJsonAtomically(out / "summary.json", summary);
   if (!parsed.Flag("quiet")) std::printf("outputs in %s (drive.csv, summary.json)\n", out.string().c_str());
-  return kExitSuccess;
+  return ReportFailedChecks("map query", failed);
 }
 
 }  // namespace
