@@ -216,6 +216,7 @@ TEST(MapBuild, BadAxesExitTwoNamingTheAxis) {
            {"--axis load.mass=9000,8000", "strictly increasing"},
            {"--axis load.mass", "KEY=V1,V2"},
            {"--axis deck.heave_phase=0,180,360", "deck.heave_phase is periodic"},
+           {"--axis lift.t_R=2.5,3", "--axis lift.t_R = 2.5 moves the drive's nodes"},
            {"", "at least one --axis"},
        }) {
     const auto r = RunRfekit("map build " + c.axes + " " + kBudget + out);

@@ -295,6 +295,29 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
   study.threads = 1;
   if (!study.IsValid(&error)) throw UsageError(error);
   study = study::ResolveStudyOptions(study::Study{file.crane.get(), std::nullopt}, study);
+  // Before any work: no axis value may move the drive's nodes (a map interpolates nodal values).
+  {
+    const auto layout_of = [&](const crane::CraneDefinition& c) {
+      const auto model = c.Build({study.boom, study.boom == crane::BoomForm::kModal ? study.modes : 0,
+                                  study.full_elements, study.variant});
+      const crane::DriveProblem p = c.Problem(*model);
+      return study::DecisionLayoutOf(c.Kind(), study.variant, p.parameterisation, p.criteria);
+    };
+    const study::MapDecisionLayout base = layout_of(crane);
+    for (const auto& a : grid.axes) {
+      for (const double v : a.values) {
+        const io::LoadedModel edited = io::LoadModelFromString(
+            io::WithModelValue(file.text, file.source, a.key, v), file.source);
+        std::string difference;
+        if (!base.SameNodes(layout_of(*edited.crane), &difference)) {
+          throw UsageError("--axis " + a.key + " = " + io::FormatDouble(v) +
+                           " moves the drive's nodes (" + difference +
+                           "): a map interpolates nodal values, so its axes must keep them (e.g. "
+                           "not the lift's times)");
+        }
+      }
+    }
+  }
   study::MapBuildOptions build;
   build.threads = parsed.Integer("threads", 1, 1024);
   if (parsed.Has("max-nodes")) build.max_nodes = parsed.Integer("max-nodes", 0, 2000000000);
