@@ -272,7 +272,8 @@ TEST(MapQuery, BetweenNodesItReportsTheSurroundingOptimaAndRefines) {
   // With --refine the check is on the refined drive.
   const bool feasible = summary["refined"]["feasible"].get<bool>();
   ASSERT_EQ(r.exit_code, feasible ? 0 : 3) << r.output;
-  EXPECT_EQ(summary["checks"].size(), feasible ? 0u : 1u);
+  EXPECT_EQ(summary["result_checks"]["passed"], feasible);
+  EXPECT_EQ(summary["result_checks"]["failed"].size(), feasible ? 0u : 1u);
   ASSERT_EQ(summary["nodes"].size(), 4u);
   double weights = 0.0;
   for (const auto& n : summary["nodes"]) weights += n["weight"].get<double>();

@@ -73,7 +73,8 @@ TEST(RobustPhaseCommand, ReportsBothDrivesOverThePhaseGrid) {
   // may leave it so), with the check named.
   const bool feasible = s["robust"]["feasible_at_every_design_phase"].get<bool>();
   ASSERT_EQ(r.exit_code, feasible ? 0 : 3) << r.output;
-  EXPECT_EQ(s["checks"].size(), feasible ? 0u : 1u);
+  EXPECT_EQ(s["result_checks"]["passed"], feasible);
+  EXPECT_EQ(s["result_checks"]["failed"].size(), feasible ? 0u : 1u);
   if (!feasible) {
     EXPECT_THAT(r.output, HasSubstr("check failed (robust_feasible)"));
   }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -681,10 +682,8 @@ int RunMapQuery(const std::vector<std::string>& args) {
                   100.0 * difference_objective / c.optimal.result.objective);
     }
   }
-  summary["checks"] = nlohmann::json::array();
-  for (const auto& f : failed) {
-    summary["checks"].push_back({{"check", f.check}, {"message", f.message}, {"cause", f.cause}});
-  }
+  // As `rfekit optimize`: {passed, failed: [{check, message, cause}]}.
+  summary["result_checks"] = io::FailedChecksJson(failed, std::numeric_limits<double>::quiet_NaN());
   summary["wall_seconds"] = SecondsSince(start);
   io::WriteJsonAtomically(out / "summary.json", summary);
   if (!parsed.Flag("quiet")) std::printf("outputs in %s (drive.csv, summary.json)\n", out.string().c_str());

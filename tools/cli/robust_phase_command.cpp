@@ -2,6 +2,7 @@
 // (docs/map.md, "Robust drives").
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "rfekit/version.h"
@@ -159,10 +160,8 @@ int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
     failed.push_back({"robust_feasible",
                       "the robust drive violates a constraint at the design phase(s) " + phases, cause});
   }
-  summary["checks"] = nlohmann::json::array();
-  for (const auto& f : failed) {
-    summary["checks"].push_back({{"check", f.check}, {"message", f.message}, {"cause", f.cause}});
-  }
+  // As `rfekit optimize`: {passed, failed: [{check, message, cause}]}.
+  summary["result_checks"] = io::FailedChecksJson(failed, std::numeric_limits<double>::quiet_NaN());
   summary["wall_seconds"] = r.wall_seconds;
   io::WriteJsonAtomically(out / "summary.json", summary);
   if (!quiet) {
