@@ -35,6 +35,21 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(NLopt 2.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+# Maps of base functions (docs/map.md): HDF5's C library (libhdf5-dev; the serial flavour), and
+# MPI (libopenmpi-dev) when present for `mpirun -np N rfekit map build`.
+# (Both find modules probe with a C compiler.)
+enable_language(C)
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+option(RFEKIT_WITH_MPI "Build `rfekit map build` with MPI when an MPI library is found" ON)
+set(RFEKIT_HAVE_MPI OFF)
+if(RFEKIT_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(RFEKIT_HAVE_MPI ON)
+  endif()
+endif()
+message(STATUS "rfekit: HDF5 ${HDF5_VERSION}, MPI ${RFEKIT_HAVE_MPI}")
 
 # Python (tools/python): Debian's interpreter, whose site-packages hold Debian's numpy and pytest,
 # even when another python3 (pyenv, a virtualenv) comes first on PATH; -DPython3_EXECUTABLE=...

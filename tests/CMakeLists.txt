@@ -93,3 +93,12 @@ if(RFEKIT_CHROMIUM)
 else()
   message(STATUS "rfekit: no chromium found: the report's browser test (report.in_browser) is left out")
 endif()
+
+# A map file read back with h5py as a user's script would (docs/map.md): Debian's python3 with
+# python3-h5py, not whatever python3 comes first on PATH; skipped (77) without h5py.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME MapH5pyReadBack
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/map_h5py_check.py
+                   $<TARGET_FILE:rfekit> ${CMAKE_CURRENT_BINARY_DIR}/map_h5py)
+  set_tests_properties(MapH5pyReadBack PROPERTIES LABELS tools SKIP_RETURN_CODE 77)
+endif()

@@ -27,6 +27,13 @@ add_library(rfekit::io ALIAS rfekit_io)
 target_link_libraries(rfekit_io PUBLIC rfekit::study tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PRIVATE rfekit_options)
 rfekit_module_includes(rfekit_io tools/io)
+# Map files (tools/io/map_file.cpp) use the HDF5 C API; Debian's serial flavour is enough (only
+# one process writes a map file). Linked by path, not through FindHDF5's target, so that the
+# installed package (cmake/rfekit_install.cmake) needs no find_dependency(HDF5): FindHDF5 wants a
+# C compiler, which a C++ consumer need not enable.
+target_include_directories(rfekit_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(rfekit_io PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(rfekit_io PRIVATE ${HDF5_C_LIBRARIES})
 target_include_directories(rfekit_io PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
                                             $<INSTALL_INTERFACE:${RFEKIT_INSTALL_INCLUDEDIR}>)
 
@@ -36,6 +43,12 @@ add_library(rfekit_cli ${RFEKIT_CLI_SOURCES})
 add_library(rfekit::cli ALIAS rfekit_cli)
 target_link_libraries(rfekit_cli PUBLIC rfekit::io Boost::program_options PRIVATE rfekit_options)
 rfekit_module_includes(rfekit_cli tools/cli)
+# `rfekit map build` under mpirun (tools/cli/map_command.cpp): optional.
+if(RFEKIT_HAVE_MPI)
+  target_link_libraries(rfekit_cli PRIVATE MPI::MPI_C)
+  # The C API only: without these, mpi.h pulls in the deprecated C++ bindings (another library).
+  target_compile_definitions(rfekit_cli PRIVATE RFEKIT_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 add_executable(rfekit cli/main.cpp)
 target_link_libraries(rfekit PRIVATE rfekit::cli rfekit_options)

@@ -16,8 +16,10 @@ case "$mode" in
 esac
 
 # Build tools, the libraries rfekit links (as listed in the README), the test and benchmark
-# frameworks, gnuplot for the figures of the study, and the Python module's build and tests
-# (pybind11, Debian's python3 with numpy, pytest and matplotlib: docs/python.md).
+# frameworks, gnuplot for the figures of the study, the Python module's build and tests
+# (pybind11, Debian's python3 with numpy, pytest and matplotlib: docs/python.md), HDF5 and OpenMPI
+# for maps of base functions (docs/map.md), and h5py for the test that reads a map as a user's
+# script would.
 packages=(
   g++ cmake ninja-build
   libeigen3-dev libsuitesparse-dev libspectra-dev libboost-program-options-dev
@@ -25,6 +27,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  libhdf5-dev libopenmpi-dev openmpi-bin python3-h5py
 )
 
 missing=()

@@ -16,6 +16,7 @@
 #include "crane/crane_definition.h"
 #include "tools/io/model_file.h"
 #include "tools/study/checks.h"
+#include "tools/study/solve.h"
 
 namespace rfekit::cli {
 
@@ -29,6 +30,8 @@ class OptionSet {
   OptionSet& Integer(const std::string& name, const std::string& help,
                      std::optional<int> fallback = std::nullopt);
   OptionSet& Unsigned(const std::string& name, const std::string& help, std::uint64_t fallback);
+  // An option that may be given several times (--axis A=1,2 --axis B=3): its values in order.
+  OptionSet& TextList(const std::string& name, const std::string& help);
   // A number with its unit ("s", "-").
   OptionSet& Real(const std::string& name, const std::string& unit, const std::string& help,
                   std::optional<double> fallback = std::nullopt);
@@ -52,6 +55,10 @@ class ParsedCommandLine {
   bool Flag(const std::string& name) const { return vm_[name].as<bool>(); }
   std::string Text(const std::string& name) const { return vm_[name].as<std::string>(); }
   std::uint64_t Unsigned(const std::string& name) const { return vm_[name].as<std::uint64_t>(); }
+  // The values of a TextList option (empty when not given).
+  std::vector<std::string> TextList(const std::string& name) const {
+    return Has(name) ? vm_[name].as<std::vector<std::string>>() : std::vector<std::string>{};
+  }
   // Throw UsageError("--NAME must be in [low, high], got value") when out of range.
   int Integer(const std::string& name, int low, int high) const;
   double Real(const std::string& name, double low, double high) const;
@@ -93,5 +100,10 @@ void CheckOutputFolder(const std::string& option, const std::filesystem::path& f
 // failed: ...", with its likely cause) and returns kExitCheckFailed, or kExitSuccess when none
 // failed.
 int ReportFailedChecks(const std::string& command, const std::vector<study::FailedCheck>& failed);
+
+// `rfekit optimize --robust-phase K` (tools/cli/robust_phase_command.cpp): the worst case over K
+// start phases; `study` resolved.
+int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
+                   const study::StudyOptions& study);
 
 }  // namespace rfekit::cli
