@@ -147,6 +147,14 @@ class CraneDefinition {
   // before any work. The default judges the boom (BoomPlausibility at g = 9.81 m/s^2).
   virtual std::vector<PlausibilityNote> Plausibility() const;
 
+  // The problem in a reviewer's words, for the report's first section: the crane, the load, the
+  // sea state, the phases, the target and the limits, one row each {quantity, value with unit,
+  // model-file key}. Empty (the default): the report shows the model file only.
+  struct ProblemRow {
+    std::string quantity, value, key;
+  };
+  virtual std::vector<ProblemRow> ProblemStatement() const { return {}; }
+
   // The crane drawn at row `row` of a recorded trajectory of one of its models (the report's
   // animation), the boom's elastic deflection magnified `magnify` times; empty (the default):
   // the kind draws nothing, or the trajectory lacks a channel it needs.

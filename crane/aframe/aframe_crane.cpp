@@ -2,6 +2,7 @@
 #include "crane/aframe/aframe_crane.h"
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <stdexcept>
 
@@ -129,6 +130,37 @@ std::vector<PlausibilityNote> AFrameCrane::Plausibility() const {
                 (p.frame.max_angle - p.frame.min_angle) / kDegree, "degrees", 2.0, 180.0,
                 "is it in radians? the file takes degrees");
   return notes;
+}
+
+std::vector<CraneDefinition::ProblemRow> AFrameCrane::ProblemStatement() const {
+  const AFrameParams& p = params_;
+  const auto n = [](double v, const std::string& unit) {
+    return FormatNumber(v, 6) + (unit.empty() ? "" : " " + unit);
+  };
+  return {
+      {"A-frame", n(p.boom.Length(), "m") + " high, hinged at (" + n(p.frame.hinge.x(), "") + ", " +
+                      n(p.frame.hinge.y(), "m") + ") on deck, at " + n(p.frame.angle / kDegree, "degrees") +
+                      " within " + n(p.frame.min_angle / kDegree, "") + " ... " +
+                      n(p.frame.max_angle / kDegree, "degrees") + ", rate up to " +
+                      n(p.frame.max_rate, "rad/s"),
+       "aframe"},
+      {"load", n(p.load.mass, "kg") + " on a rope of EA " + n(p.rope.EA, "N") +
+                   ", never slacker than " + n(100.0 * p.rope.min_tension, "%") + " of its weight",
+       "load.mass, rope"},
+      {"vessel (sea state)",
+       "heave " + n(p.vessel.heave_amplitude, "m") + " and pitch " +
+           n(p.vessel.pitch_amplitude / kDegree, "degrees") + " at " + n(p.vessel.frequency, "rad/s") +
+           " (period " + n(2.0 * std::numbers::pi / p.vessel.frequency, "s") + "), phases " +
+           n(p.vessel.heave_phase / kDegree, "") + " / " + n(p.vessel.pitch_phase / kDegree, "degrees"),
+       "vessel"},
+      {"task", "hold the load still for " + n(p.motion.duration, "s") +
+                   ": the least largest distance from where it started",
+       "motion.duration, objective"},
+      {"winch limits", "rope speed up to " + n(p.winch.max_rope_speed, "m/s") + ", drum torque " +
+                           n(p.winch.min_torque, "") + " ... " + n(p.winch.max_torque, "") +
+                           " x m_N g r_b",
+       "winch"},
+  };
 }
 
 std::vector<SketchShape> AFrameCrane::Sketch(const Trajectory& trajectory, int row,

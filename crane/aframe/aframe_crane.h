@@ -34,6 +34,7 @@ class AFrameCrane final : public CraneDefinition {
   std::vector<ComparedOutput> ComparedOutputs() const override;
   std::vector<FigureSpec> Figures() const override;
   std::vector<PlausibilityNote> Plausibility() const override;
+  std::vector<ProblemRow> ProblemStatement() const override;
   std::vector<SketchShape> Sketch(const Trajectory& trajectory, int row,
                                   double magnify) const override;
 

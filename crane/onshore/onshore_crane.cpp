@@ -291,6 +291,39 @@ std::vector<PlausibilityNote> OnshoreCrane::Plausibility() const {
   return notes;
 }
 
+std::vector<CraneDefinition::ProblemRow> OnshoreCrane::ProblemStatement() const {
+  const OnshoreCraneParams& p = params_;
+  const auto n = [](double v, const std::string& unit) {
+    return FormatNumber(v, 6) + (unit.empty() ? "" : " " + unit);
+  };
+  const double deg = 180.0 / std::numbers::pi;
+  const double m_st = p.load.mass * p.gravity * p.winch.radius;
+  return {
+      {"boom", n(p.boom.Length(), "m") + ", " + std::to_string(p.boom.sections.size()) +
+                   " section(s), " + std::to_string(p.boom.elements) + " sdes, luffed at " +
+                   n(p.phi0 * deg, "degrees"),
+       "boom, crane.phi0"},
+      {"load", n(p.load.mass, "kg") + " on a single-fall rope, EA " + n(p.rope.EA, "N"),
+       "load.mass, hoist_rope.EA"},
+      {"deck (sea state)",
+       "heave " + n(p.deck.heave_amplitude, "m") + " at " + n(p.deck.heave_frequency, "rad/s") +
+           " (period " + n(2.0 * std::numbers::pi / p.deck.heave_frequency, "s") + "), phase " +
+           n(p.deck.heave_phase * deg, "degrees") + ", mean level " + n(p.deck.mean_level, "m"),
+       "deck"},
+      {"lift phases", "start-up " + n(p.lift.t_A, "") + " ... " + n(p.lift.t_R, "s") +
+                          ", steady ... " + n(p.lift.t_H, "s") + ", braking ... " +
+                          n(p.lift.t_B, "s"),
+       "lift.t_A ... lift.t_B"},
+      {"target", "load at least " + n(p.lift.y_min, "m") + " high at t_B, rope speed within " +
+                     n(p.lift.rope_speed_tolerance, "m/s") + " (paper eqs. 18-19)",
+       "lift.y_min, lift.rope_speed_tolerance"},
+      {"drum torque limits", n(p.torque_drive.min, "") + " ... " + n(p.torque_drive.max, "") +
+                                 " x m_N g r_b = " + n(p.torque_drive.min * m_st, "") + " ... " +
+                                 n(p.torque_drive.max * m_st, "N m") + " (paper eq. 20)",
+       "drive.torque.min, drive.torque.max"},
+  };
+}
+
 std::vector<SketchShape> OnshoreCrane::Sketch(const Trajectory& trajectory, int row,
                                               double magnify) const {
   const ChannelTable& c = trajectory.channels();

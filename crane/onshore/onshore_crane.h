@@ -37,6 +37,7 @@ class OnshoreCrane final : public CraneDefinition {
   std::string LinearisationVariant() const override;
   std::vector<FigureSpec> Figures() const override;
   std::vector<PlausibilityNote> Plausibility() const override;
+  std::vector<ProblemRow> ProblemStatement() const override;
   std::vector<SketchShape> Sketch(const Trajectory& trajectory, int row,
                                   double magnify) const override;
   std::optional<OperatingPoint> LinearisationPoint(const CraneModel& model) const override;

@@ -95,6 +95,11 @@ TEST(Checks, AnInfeasibleOptimumExitsThreeAndSaysWhy) {
   const std::string report = ReadAll(dir / "out/report.html");
   EXPECT_THAT(report, HasSubstr("This result failed 2 checks"));
   EXPECT_THAT(report, HasSubstr("FAILS the checks"));
+  // The report states the problem first: the crane, the sea state, the phases, the target.
+  EXPECT_THAT(report, HasSubstr("<h2 id=\"problem\">Problem</h2>"));
+  EXPECT_THAT(report, HasSubstr("heave 1 m at 0.8 rad/s"));
+  EXPECT_THAT(report, HasSubstr("load at least 25 m high at t_B"));
+  EXPECT_LT(report.find("id=\"problem\""), report.find("id=\"result\""));
 
   const auto v = RunRfekit("verify '" + (dir / "high.toml").string() + "' --drive '" +
                            (dir / "out/drive.csv").string() + "' --out '" +

@@ -237,6 +237,18 @@ ReportSection FiguresSection(const std::vector<Figure>& figures, const std::file
   return section;
 }
 
+// The problem as the kind states it (empty table: the kind states none).
+ReportSection ProblemSection(const crane::CraneDefinition& crane) {
+  ReportSection section;
+  section.title = "Problem";
+  section.text = "The " + crane.Title() + ". The whole model file is at the end of this page.";
+  ReportTable t;
+  t.header = {"", "value", "model-file keys"};
+  for (const auto& row : crane.ProblemStatement()) t.rows.push_back({row.quantity, row.value, row.key});
+  if (!t.rows.empty()) section.tables.push_back(t);
+  return section;
+}
+
 // The animation of the runs' motion (empty html when the kind draws nothing).
 ReportSection MotionSection(const crane::CraneDefinition& crane, const std::vector<AnimatedRun>& runs) {
   ReportSection section;
@@ -455,6 +467,7 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
                     " variant; optimised on " + m.optimal.model + " with " + s.options.method +
                     ", verified on " + m.verification.model;
   report.warnings = CheckWarnings(s.failed_checks);
+  report.sections.push_back(ProblemSection(crane));
   {
     ReportSection section;
     section.title = "Result";
@@ -608,6 +621,7 @@ std::vector<std::string> WriteSimulationOutputs(const study::StudyRun& run,
                     summary.value("variant", std::string()) + " variant, on " + run.model +
                     "; drive: " + summary.value("drive", std::string());
   report.warnings = CheckWarnings(failed);
+  report.sections.push_back(ProblemSection(crane));
   {
     ReportSection section;
     section.title = "Result";
