@@ -108,7 +108,10 @@ Animation AnimateRuns(const crane::CraneDefinition& crane, const std::vector<Ani
           "<span id=\"anim-time\">t = 0 s</span></div>\n";
   // The frames: A.t[f], A.runs[r][f][s] = flat [x0, y0, x1, y1, ...] of shape s.
   html += "<script>\nconst A = {b: " + Number(block) + ", t: [";
-  for (int f = 0; f < frames; ++f) html += (f ? "," : "") + Number(times[static_cast<std::size_t>(f)]);
+  for (int f = 0; f < frames; ++f) {
+    if (f) html += ',';
+    html += Number(times[static_cast<std::size_t>(f)]);
+  }
   html += "], runs: [";
   for (std::size_t r = 0; r < runs.size(); ++r) {
     html += r ? ",\n[" : "\n[";
@@ -118,7 +121,10 @@ Animation AnimateRuns(const crane::CraneDefinition& crane, const std::vector<Ani
       for (std::size_t s = 0; s < frame.size(); ++s) {
         html += s ? ",[" : "[";
         for (std::size_t k = 0; k < frame[s].points.size(); ++k) {
-          html += (k ? "," : "") + Number(frame[s].points[k].x()) + "," + Number(frame[s].points[k].y());
+          if (k) html += ',';
+          html += Number(frame[s].points[k].x());
+          html += ',';
+          html += Number(frame[s].points[k].y());
         }
         html += "]";
       }

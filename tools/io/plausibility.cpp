@@ -10,7 +10,12 @@ namespace {
 std::string Location(const LoadedModel& model, const std::string& key) {
   const auto [line, column] = KeyPosition(model.text, key);
   std::string where = model.source;
-  if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
+  if (line > 0) {
+    where += ':';
+    where += std::to_string(line);
+    where += ':';
+    where += std::to_string(column);
+  }
   return where;
 }
 
