@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The study's report.html in a real browser (headless Chromium; issue 15): the page's script runs
-# without a console message, every embedded figure is a PNG, and the animation moves (two
-# screenshots of its section at different times differ).
+# without a console message, every embedded figure is a PNG, the page fits 1280 px, and the
+# animation moves (two screenshots at different times differ).
 #   bash tests/tools/report_browser_test.sh RFEKIT_BINARY CHROMIUM WORK_DIR
 set -euo pipefail
 rfekit="$1" chromium="$2" work="$3"
@@ -34,7 +34,29 @@ for s in sources:
 print(f"{len(sources)} embedded PNG figures")
 PY
 
-# 3. The animation moves: the whole page (1280 px wide, tall enough for all of it) at two times
+# 3. The page fits 1280 px: loaded in a 1280 px frame, nothing is wider than the frame.
+cat >"$work/fit.html" <<HTML
+<!DOCTYPE html><html><body style="margin:0">
+<iframe id="f" src="$page" style="width:1280px;height:800px;border:0"></iframe>
+<pre id="r">pending</pre>
+<script>
+document.getElementById('f').addEventListener('load', function () {
+  const d = this.contentDocument.documentElement;
+  document.getElementById('r').textContent = 'scrollWidth=' + d.scrollWidth + ' clientWidth=' + d.clientWidth;
+});
+</script></body></html>
+HTML
+browse --allow-file-access-from-files --virtual-time-budget=3000 --dump-dom "file://$work/fit.html" >"$work/fit.dom"
+widths="$(grep -o 'scrollWidth=[0-9]* clientWidth=[0-9]*' "$work/fit.dom" || true)"
+[ -n "$widths" ] || { echo "report.html: could not measure the page's width" >&2; exit 1; }
+scroll="${widths#scrollWidth=}"; scroll="${scroll%% *}"; client="${widths##*clientWidth=}"
+if [ "$scroll" -gt "$client" ]; then
+  echo "report.html: wider than 1280 px ($widths)" >&2
+  exit 1
+fi
+echo "report.html at 1280 px: $widths"
+
+# 4. The animation moves: the whole page (1280 px wide, tall enough for all of it) at two times
 # of the page's clock; only the animation changes between them.
 browse --window-size=1280,9000 --virtual-time-budget=600 --screenshot="$work/early.png" "$page"
 browse --window-size=1280,9000 --virtual-time-budget=3000 --screenshot="$work/late.png" "$page"
@@ -42,4 +64,4 @@ if cmp -s "$work/early.png" "$work/late.png"; then
   echo "report.html: two screenshots of the animation 2.4 s apart are identical" >&2
   exit 1
 fi
-echo "report.html: no console message, figures embedded, the animation moves"
+echo "report.html: no console message, figures embedded, fits 1280 px, the animation moves"
