@@ -72,6 +72,10 @@ int RunRobustPhase(const ParsedCommandLine& parsed, const io::LoadedModel& file,
   ProgressLine progress(quiet);
   study::StudyOptions study = options;
   study.progress = [&](const std::string& stage, int evaluations, double best) {
+    if (evaluations < 0) {  // a stage without evaluations: the replay on the full model
+      progress.Update(stage + " ...", true);
+      return;
+    }
     char line[160];
     std::snprintf(line, sizeof(line), "%s: %d evaluations, best merit %.5f", stage.c_str(), evaluations, best);
     progress.Update(line);
