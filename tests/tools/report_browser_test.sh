@@ -9,7 +9,7 @@ rm -rf "$work" && mkdir -p "$work"
 "$rfekit" optimize --max-evaluations 30 --no-rigid --quiet --out "$work/out" || [ $? -eq 3 ]
 page="file://$work/out/report.html"
 browse() {
-  timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars \
+  timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars \
     --user-data-dir="$work/profile" --enable-logging=stderr --v=0 "$@" 2>"$work/browser.log"
 }
 
