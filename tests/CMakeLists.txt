@@ -89,7 +89,7 @@ if(RFEKIT_CHROMIUM)
   add_test(NAME report.in_browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_browser_test.sh
                    $<TARGET_FILE:rfekit> ${RFEKIT_CHROMIUM} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
-  set_tests_properties(report.in_browser PROPERTIES LABELS tools_slow TIMEOUT 600)
+  set_tests_properties(report.in_browser PROPERTIES LABELS tools_slow TIMEOUT 600 SKIP_RETURN_CODE 77)
 else()
   message(STATUS "rfekit: no chromium found: the report's browser test (report.in_browser) is left out")
 endif()

@@ -13,6 +13,14 @@ browse() {
     --user-data-dir="$work/profile" --enable-logging=stderr --v=0 "$@" 2>"$work/browser.log"
 }
 
+# 0. A browser that cannot start at all here (no display stack, a sandbox the machine forbids)
+#    is not a finding about the report: skipped (ctest's SKIP_RETURN_CODE 77) with its log.
+if ! browse --dump-dom "about:blank" >/dev/null; then
+  echo "report.in_browser: skipped: $chromium does not start here:" >&2
+  tail -5 "$work/browser.log" >&2
+  exit 77
+fi
+
 # 1. The script runs and logs nothing to the console.
 browse --virtual-time-budget=2000 --dump-dom "$page" >"$work/dom.html"
 if grep -q ":CONSOLE" "$work/browser.log"; then
