@@ -3,6 +3,7 @@
 // design notes the project started from are not part of it).
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -71,21 +72,41 @@ TEST(Docs, EveryRelativeLinkAndImageExists) {
   EXPECT_GT(checked, 10);
 }
 
+// Every markdown file a doc or a source names ("docs/map.md", "see optimisation.md") is one of the
+// repository's, and no relative path ("../x/y") leads out of the repository.
 TEST(Docs, NothingCitesFilesOutsideTheRepository) {
+  const fs::path root = fs::path(RFEKIT_SOURCE_DIR).lexically_normal();
   std::vector<fs::path> files = MarkdownFiles();
-  for (const char* dir : {"tools", "crane", "rfe", "modal", "optim"}) {
-    for (const auto& e : fs::recursive_directory_iterator(fs::path(RFEKIT_SOURCE_DIR) / dir)) {
+  std::set<std::string> markdown;
+  for (const auto& f : files) markdown.insert(f.filename().string());
+  for (const char* dir : {"tools", "crane", "rfe", "modal", "optim", "tests", "benchmarks"}) {
+    for (const auto& e : fs::recursive_directory_iterator(root / dir)) {
       const auto ext = e.path().extension();
-      if (ext == ".h" || ext == ".cpp" || ext == ".py") files.push_back(e.path());
+      if (ext == ".h" || ext == ".cpp" || ext == ".py" || ext == ".sh") files.push_back(e.path());
     }
   }
+  // A name starts after a non-name character (not after "<kind>-": a template, not a file).
+  const std::regex named(R"((?:^|[^A-Za-z0-9_./<>-])([A-Za-z0-9][A-Za-z0-9_./-]*)\.md\b)");
+  const std::regex upward(R"((?:^|[\s(`'"])((?:\.\./)+[A-Za-z0-9_./-]+))");
+  int names = 0;
   for (const auto& file : files) {
     const std::string text = ReadAll(file);
-    for (const char* outside : {"MODELS.md", "DESIGN.md", "STYLE.md", "../shared", "shared/seed"}) {
-      EXPECT_EQ(text.find(outside), std::string::npos)
-          << file.lexically_relative(RFEKIT_SOURCE_DIR) << " cites " << outside;
+    const auto where = file.lexically_relative(root);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), named); it != std::sregex_iterator();
+         ++it) {
+      ++names;
+      const std::string name = fs::path((*it)[1].str() + ".md").filename().string();
+      EXPECT_TRUE(markdown.count(name)) << where << " names " << (*it)[1] << ".md, not in the repository";
+    }
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), upward); it != std::sregex_iterator();
+         ++it) {
+      const fs::path target = (file.parent_path() / (*it)[1].str()).lexically_normal();
+      const std::string rel = target.lexically_relative(root).string();
+      EXPECT_TRUE(!rel.empty() && rel.rfind("..", 0) != 0)
+          << where << " points at " << (*it)[1] << ", outside the repository";
     }
   }
+  EXPECT_GT(names, 10);
 }
 
 }  // namespace

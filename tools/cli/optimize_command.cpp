@@ -94,22 +94,9 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
     }
   }
 
-  io::RunProvenance provenance{file.source, file.text,
-                               {{"variant", study.variant},
-                                {"boom", crane::ToString(study.boom)},
-                                {"modes", study.boom == crane::BoomForm::kModal ? study.modes : 0},
-                                {"method", study.method},
-                                {"starts", study.starts},
-                                {"seed", study.seed},
-                                {"threads", study.threads},
-                                {"max_evaluations", study.max_evaluations},
-                                {"initial_step", study.initial_step},
-                                {"penalty_weight", study.problem.penalty_weight},
-                                {"elements", study.full_elements},
-                                {"drive", start_drive},
-                                {"optimise_rigid_too", study.optimise_rigid_too},
-                                {"verify_tolerance", study.verify_tolerance},
-                                {"out", parsed.Text("out")}}};
+  io::RunProvenance provenance{file.source, file.text, io::StudyOptionsJson(study, start_drive)};
+  provenance.options["verify_tolerance"] = study.verify_tolerance;
+  provenance.options["out"] = parsed.Text("out");
   CheckOutputFolder("out", parsed.Text("out"));
   const bool quiet = parsed.Flag("quiet");
   ProgressLine progress(quiet);

@@ -47,6 +47,11 @@ struct RunProvenance {
 nlohmann::json FailedChecksJson(const std::vector<study::FailedCheck>& failed,
                                 double verify_tolerance);
 
+// The options of a study as its provenance records them (variant, boom, modes, method, starts,
+// seed, threads, max_evaluations, initial_step, penalty_weight, elements, drive, optimise_rigid_too):
+// `rfekit optimize` and the Python API's optimize write the same record.
+nlohmann::json StudyOptionsJson(const study::StudyOptions& options, const std::string& start_drive);
+
 // summary.json of the study (the contract fields listed in docs/optimisation.md, and more).
 nlohmann::json StudySummaryJson(const study::StudySummary& summary, const RunProvenance& provenance);
 

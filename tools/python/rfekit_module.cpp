@@ -446,21 +446,8 @@ py::dict Optimize(const Model& model, const std::string& variant, const std::str
 
   const study::CaseResult& m = summary.main;
   const io::RunProvenance provenance{
-      model.loaded.source,
-      model.loaded.text,
-      {{"variant", options.variant},
-       {"boom", crane::ToString(options.boom)},
-       {"modes", options.boom == crane::BoomForm::kModal ? options.modes : 0},
-       {"method", options.method},
-       {"starts", options.starts},
-       {"seed", options.seed},
-       {"threads", options.threads},
-       {"max_evaluations", options.max_evaluations},
-       {"initial_step", options.initial_step},
-       {"penalty_weight", options.problem.penalty_weight},
-       {"elements", options.full_elements},
-       {"drive", drive.empty() ? "initial drive of the model" : drive},
-       {"optimise_rigid_too", options.optimise_rigid_too}}};
+      model.loaded.source, model.loaded.text,
+      io::StudyOptionsJson(options, drive.empty() ? "initial drive of the model" : drive)};
   py::dict d;
   d["summary"] = FromJson(io::StudySummaryJson(summary, provenance));
   d["variant"] = summary.variant;
