@@ -12,6 +12,7 @@ from conftest import SOURCE_DIR
 EXAMPLES = {
     "reduction_study.py": "reduction_rope_force.png",
     "mass_sweep.py": "mass_sweep.png",
+    "map_h5py.py": "map_omega.png",
 }
 
 

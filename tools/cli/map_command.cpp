@@ -25,6 +25,7 @@
 #include "tools/io/input_error.h"
 #include "tools/io/map_file.h"
 #include "tools/io/map_outputs.h"
+#include "tools/io/map_query.h"
 #include "tools/io/model_edit.h"
 #include "tools/io/model_file.h"
 #include "tools/io/output.h"
@@ -68,67 +69,6 @@ std::pair<std::string, std::vector<double>> ParseAssignment(const std::string& o
   for (std::string item; std::getline(list, item, ',');) values.push_back(ParseNumber(option, key, item));
   if (values.empty()) throw UsageError("--" + option + " " + key + ": no value given");
   return {key, values};
-}
-
-std::string PointLabel(const study::MapGrid& grid, const std::vector<double>& point) {
-  std::string s;
-  for (size_t i = 0; i < grid.axes.size(); ++i) {
-    s += (i == 0 ? "" : ", ") + grid.axes[i].key + " = " + io::FormatDouble(point[i]);
-  }
-  return s;
-}
-
-// The model text of a point: the axis values written into the model file's text.
-std::string TextAt(const std::string& text, const std::string& source, const study::MapGrid& grid,
-                   const std::vector<double>& point) {
-  std::string t = text;
-  for (size_t i = 0; i < grid.axes.size(); ++i) t = io::WithModelValue(t, source, grid.axes[i].key, point[i]);
-  return t;
-}
-
-io::LoadedModel LoadAt(const std::string& text, const std::string& source,
-                       const study::MapGrid& grid, const std::vector<double>& point) {
-  return io::LoadModelFromString(TextAt(text, source, grid, point),
-                                 source + " [" + PointLabel(grid, point) + "]");
-}
-
-nlohmann::json OptionsJson(const study::StudyOptions& o) {
-  return {{"variant", o.variant},
-          {"boom", crane::ToString(o.boom)},
-          {"modes", o.boom == crane::BoomForm::kModal ? o.modes : 0},
-          {"method", o.method},
-          {"starts", o.starts},
-          {"seed", o.seed},
-          {"max_evaluations", o.max_evaluations},
-          {"step_tolerance", o.step_tolerance},
-          {"initial_step", o.initial_step},
-          {"penalty_weight", o.problem.penalty_weight},
-          {"elements", o.full_elements},
-          {"verify", o.verify}};
-}
-
-study::StudyOptions OptionsFromJson(const nlohmann::json& j, const std::string& source) {
-  try {
-    study::StudyOptions o;
-    o.variant = j.at("variant").get<std::string>();
-    const std::string boom = j.at("boom").get<std::string>();
-    o.boom = boom == "rigid" ? crane::BoomForm::kRigid : crane::BoomForm::kModal;
-    o.modes = j.at("modes").get<int>();
-    o.method = j.at("method").get<std::string>();
-    o.starts = j.at("starts").get<int>();
-    o.seed = j.at("seed").get<std::uint64_t>();
-    o.max_evaluations = j.at("max_evaluations").get<int>();
-    o.step_tolerance = j.at("step_tolerance").get<double>();
-    o.initial_step = j.at("initial_step").get<double>();
-    o.problem.penalty_weight = j.at("penalty_weight").get<double>();
-    o.full_elements = j.at("elements").get<int>();
-    o.verify = j.at("verify").get<bool>();
-    std::string error;
-    if (!o.IsValid(&error)) throw std::runtime_error(error);
-    return o;
-  } catch (const std::exception& e) {
-    throw io::InputError(source, 0, 0, "options", "the study options of rfekit map build", e.what());
-  }
 }
 
 // MPI when the process was started by mpirun (its environment says so); otherwise one process.
@@ -327,7 +267,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
 
   nlohmann::json axes_json = nlohmann::json::array();
   for (const auto& a : grid.axes) axes_json.push_back({{"key", a.key}, {"values", a.values}});
-  const nlohmann::json options_json = OptionsJson(study);
+  const nlohmann::json options_json = io::MapOptionsJson(study);
   const std::string model_hash = study::HashText(file.text);
   const std::string settings_hash =
       study::HashText(file.text + "\n" + axes_json.dump() + "\n" + options_json.dump() + "\n" + kVersion);
@@ -369,7 +309,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
       layout = l;
     } else if (!layout->SameNodes(l, &difference)) {
       throw UsageError("the drive's nodes differ between grid points (" + difference + " at " +
-                       PointLabel(grid, grid.Point(node)) +
+                       io::MapPointLabel(grid, grid.Point(node)) +
                        "): a map interpolates nodal values, so its axes must not move the drive's "
                        "nodes (e.g. the lift's times)");
     }
@@ -387,7 +327,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
                    (reused > 0 ? ", " + std::to_string(reused) + " nodes reused" : std::string()));
   std::int64_t finished = 0;
   const auto factory = [&](const std::vector<double>& point) {
-    return LoadAt(file.text, file.source, grid, point).crane;
+    return io::LoadMapModelAt(file.text, file.source, grid, point).crane;
   };
   const std::int64_t computed = study::ComputeMapNodes(
       grid, factory, study, build, todo,
@@ -500,7 +440,7 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
     for (const auto& n : contents.nodes) {
       if (!n.ok) {
         std::fprintf(stderr, "node %lld (%s): %s\n", static_cast<long long>(n.node),
-                     PointLabel(grid, grid.Point(n.node)).c_str(), n.message.c_str());
+                     io::MapPointLabel(grid, grid.Point(n.node)).c_str(), n.message.c_str());
       }
     }
     throw RunError(std::to_string(node_count - ok) + " node(s) failed (listed above); the map was written with them marked (nodes/ok = 0)");
@@ -532,162 +472,78 @@ int RunMapQuery(const std::vector<std::string>& args) {
     if (at.count(key)) throw UsageError("--at " + key + " is given twice");
     at[key] = values.front();
   }
-  std::string names;
-  for (const auto& a : grid.axes) names += (names.empty() ? "" : ", ") + a.key;
   std::vector<double> point;
-  for (const auto& a : grid.axes) {
-    const auto it = at.find(a.key);
-    if (it == at.end()) throw UsageError("--at " + a.key + "=V is missing (the map's axes: " + names + ")");
-    point.push_back(it->second);
-    at.erase(it);
-  }
-  if (!at.empty()) {
-    throw UsageError("--at " + at.begin()->first + ": not an axis of the map (its axes: " + names + ")");
-  }
-  study::MapStencil stencil;
   try {
-    stencil = study::Stencil(grid, point);
-  } catch (const std::out_of_range& e) {
+    point = io::MapPointOf(grid, at);
+  } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--at ") + e.what());
   }
-  Eigen::MatrixXd rows(grid.NodeCount(), static_cast<Eigen::Index>(map.layout.time.size()));
-  for (const auto& n : map.nodes) rows.row(n.node) = n.decision.transpose();
-  for (const std::int64_t n : stencil.nodes) {
-    if (!map.nodes[n].ok) {
-      throw RunError("node " + std::to_string(n) + " (" + PointLabel(grid, grid.Point(n)) +
-                     ") around the point has no optimum: " + map.nodes[n].message);
-    }
-  }
-  const Eigen::VectorXd decision = study::Interpolate(stencil, rows);
 
-  // The query's crane: the map's model with the query's values (the unreduced ones: the model
-  // file's own value of a phase).
-  const std::string source = "map " + parsed.model.value();
-  const io::LoadedModel file = LoadAt(map.model_text, source, grid, point);
-  const crane::CraneDefinition& crane = *file.crane;
-  study::StudyOptions study = OptionsFromJson(map.options, *parsed.model);
-  const auto reduced = crane.Build({study.boom, study.boom == crane::BoomForm::kModal ? study.modes : 0,
-                                    study.full_elements, study.variant});
-  const study::CraneProblem problem(*reduced, crane.Problem(*reduced), study.problem);
-  const study::MapDecisionLayout layout = study::DecisionLayoutOf(
-      crane.Kind(), study.variant, problem.Parameterisation(), problem.Criteria());
-  std::string difference;
-  if (!map.layout.SameNodes(layout, &difference)) {
-    throw io::InputError(*parsed.model, 0, 0, "decision",
-                         "a map whose drive has the nodes of its model at the query point",
-                         difference);
-  }
   ProgressLine progress(parsed.Flag("quiet"));
-  const study::StudyRun run = study::SimulateDrives(*reduced, problem.Criteria(), problem.DrivesOf(decision),
-                                                    study.problem.simulation, "interpolated", true);
-  if (!run.result.ok) {
-    throw RunError("the interpolated drive diverged on the " + reduced->Name() + " model: " +
-                   run.result.integration.message);
+  io::MapQueryOptions query_options;
+  query_options.refine = parsed.Flag("refine");
+  query_options.threads = parsed.Integer("threads", 1, 1024);
+  query_options.progress = [&](const std::string& stage, int evaluations, double best) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "refine, %s: %d evaluations, best merit %.5f", stage.c_str(),
+                  evaluations, best);
+    progress.Update(line);
+  };
+  io::MapQueryResult q;
+  try {
+    q = io::QueryMap(map, *parsed.model, point, query_options);
+  } catch (const std::out_of_range& e) {
+    throw UsageError(std::string("--at ") + e.what());
+  } catch (const io::InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw RunError(e.what());
   }
+  progress.Finish();
+  const crane::CraneDefinition& crane = *q.model.crane;
   const std::filesystem::path out = parsed.Text("out");
   io::EnsureDirectory(out);
-  io::WriteFileAtomically(out / "drive.csv", io::DriveCsvOf(problem.Parameterisation(), decision,
-                                                           crane.Kind(), study.variant));
-  io::WriteFileAtomically(out / "trajectory.csv", io::TrajectoryCsv(run.trajectory));
+  io::WriteFileAtomically(out / "drive.csv", io::DriveCsvOf(q.parameterisation, q.decision,
+                                                           crane.Kind(), q.options.variant));
+  io::WriteFileAtomically(out / "trajectory.csv", io::TrajectoryCsv(q.interpolated.trajectory));
+  if (q.refined) {
+    io::WriteFileAtomically(out / "refined_drive.csv",
+                            io::DriveCsvOf(q.refined->parameterisation, q.refined->optimal.decision,
+                                           crane.Kind(), q.options.variant));
+  }
+  nlohmann::json summary = io::MapQuerySummaryJson(map, *parsed.model, q);
+  summary["wall_seconds"] = SecondsSince(start);
+  io::WriteJsonAtomically(out / "summary.json", summary);
 
-  const std::string& name = map.layout.objective_name;
-  nlohmann::json summary;
-  summary["rfekit_version"] = kVersion;
-  summary["provenance"] = io::Provenance();
-  summary["map"] = *parsed.model;
-  summary["map_model_hash"] = map.model_hash;
-  summary["options"] = map.options;
-  nlohmann::json p;
-  for (size_t i = 0; i < grid.axes.size(); ++i) {
-    p[grid.axes[i].key] = point[i];
-  }
-  summary["point"] = p;
-  nlohmann::json around = nlohmann::json::array();
-  for (size_t k = 0; k < stencil.nodes.size(); ++k) {
-    const study::MapNodeResult& n = map.nodes[stencil.nodes[k]];
-    nlohmann::json np;
-    const std::vector<double> q = grid.Point(n.node);
-    for (size_t i = 0; i < grid.axes.size(); ++i) np[grid.axes[i].key] = q[i];
-    around.push_back({{"node", n.node},
-                      {"point", np},
-                      {"weight", stencil.weights[k]},
-                      {"objective", n.objective_optimal},
-                      {"feasible", n.feasible}});
-  }
-  summary["nodes"] = around;
-  summary["objective_name"] = name;
-  summary["interpolated"] = io::RunJson(run);
   if (!parsed.Flag("quiet")) {
+    const std::string& name = map.layout.objective_name;
+    const crane::SimulationResult& r = q.interpolated.result;
     std::printf("%s of the interpolated drive at %s on %s: %.6g (%s)\n", name.c_str(),
-                PointLabel(grid, point).c_str(), run.model.c_str(), run.result.objective,
-                run.result.feasible ? "feasible" : "INFEASIBLE");
-    for (const auto& c : run.result.constraints) {
+                io::MapPointLabel(grid, point).c_str(), q.interpolated.model.c_str(), r.objective,
+                r.feasible ? "feasible" : "INFEASIBLE");
+    for (const auto& c : r.constraints) {
       std::printf("  %s = %.6g %s (limit %s %.6g: %s)\n", c.name.c_str(), c.value, c.unit.c_str(),
                   c.upper ? "<=" : ">=", c.limit, c.satisfied ? "satisfied" : "VIOLATED");
     }
     std::printf("surrounding node optima:\n");
-    for (const auto& n : around) {
-      std::printf("  node %lld (%s), weight %.4g: %s* = %.6g%s\n", n["node"].get<long long>(),
-                  PointLabel(grid, grid.Point(n["node"].get<std::int64_t>())).c_str(),
-                  n["weight"].get<double>(), name.c_str(), n["objective"].get<double>(),
-                  n["feasible"].get<bool>() ? "" : " (infeasible)");
+    for (size_t k = 0; k < q.stencil.nodes.size(); ++k) {
+      const study::MapNodeResult& n = map.nodes[static_cast<size_t>(q.stencil.nodes[k])];
+      std::printf("  node %lld (%s), weight %.4g: %s* = %.6g%s\n", static_cast<long long>(n.node),
+                  io::MapPointLabel(grid, grid.Point(n.node)).c_str(), q.stencil.weights[k],
+                  name.c_str(), n.objective_optimal, n.feasible ? "" : " (infeasible)");
     }
-  }
-  // The check a user relies on (exit code 3, as `rfekit optimize`): the drive to use — the
-  // refined one with --refine, else the interpolated one — satisfies every constraint.
-  std::vector<study::FailedCheck> failed;
-  const auto check = [&](const std::string& check_name, const std::string& what,
-                         const crane::SimulationResult& result, const std::string& cause) {
-    if (result.feasible) return;
-    std::string violated;
-    for (const auto& v : study::ViolatedConstraints(result.constraints)) {
-      violated += (violated.empty() ? "" : "; ") + v;
-    }
-    failed.push_back({check_name, what + " violates a constraint: " + violated, cause});
-  };
-  if (!parsed.Flag("refine")) {
-    check("interpolated_feasible", "the interpolated drive", run.result,
-          "the drive is interpolated between the optima around the point, which does not keep "
-          "state constraints (docs/map.md); --refine optimises from it, a finer grid helps");
-  }
-  if (parsed.Flag("refine")) {
-    study::StudyOptions refine = study;
-    refine.verify = false;
-    refine.threads = parsed.Integer("threads", 1, 1024);
-    refine.progress = [&](const std::string& stage, int evaluations, double best) {
-      char line[160];
-      std::snprintf(line, sizeof(line), "refine, %s: %d evaluations, best merit %.5f", stage.c_str(),
-                    evaluations, best);
-      progress.Update(line);
-    };
-    const study::CaseResult c = study::RunCase(study::Study{&crane, decision}, refine);
-    progress.Finish();
-    if (c.optimal.name.empty()) throw RunError("the refinement failed: " + c.message);
-    io::WriteFileAtomically(out / "refined_drive.csv",
-                            io::DriveCsvOf(c.parameterisation, c.optimal.decision, crane.Kind(), study.variant));
-    const double difference_objective = run.result.objective - c.optimal.result.objective;
-    summary["refined"] = io::RunJson(c.optimal);
-    summary["refined"]["evaluations"] = c.optimisation.total_evaluations;
-    summary["refined"]["objective_difference"] = difference_objective;
-    summary["refined"]["relative_difference"] = difference_objective / c.optimal.result.objective;
-    check("refined_feasible", "the refined drive", c.optimal.result,
-          "more evaluations (the map's --max-evaluations) or another --method may reach a "
-          "feasible drive");
-    if (!parsed.Flag("quiet")) {
+    if (q.refined) {
+      const crane::SimulationResult& rr = q.refined->optimal.result;
+      const double difference = r.objective - rr.objective;
       std::printf("refined from the interpolated drive: %s %.6g (%s, %d evaluations); the "
                   "interpolated drive is %.4g (%.3g %%) above it\n",
-                  name.c_str(), c.optimal.result.objective,
-                  c.optimal.result.feasible ? "feasible" : "INFEASIBLE",
-                  c.optimisation.total_evaluations, difference_objective,
-                  100.0 * difference_objective / c.optimal.result.objective);
+                  name.c_str(), rr.objective, rr.feasible ? "feasible" : "INFEASIBLE",
+                  q.refined->optimisation.total_evaluations, difference,
+                  100.0 * difference / rr.objective);
     }
+    std::printf("outputs in %s (drive.csv, summary.json)\n", out.string().c_str());
   }
-  // As `rfekit optimize`: {passed, failed: [{check, message, cause}]}.
-  summary["result_checks"] = io::FailedChecksJson(failed, std::numeric_limits<double>::quiet_NaN());
-  summary["wall_seconds"] = SecondsSince(start);
-  io::WriteJsonAtomically(out / "summary.json", summary);
-  if (!parsed.Flag("quiet")) std::printf("outputs in %s (drive.csv, summary.json)\n", out.string().c_str());
-  return ReportFailedChecks("map query", failed);
+  return ReportFailedChecks("map query", q.failed);
 }
 
 }  // namespace

@@ -368,20 +368,25 @@ nlohmann::json FailedChecksJson(const std::vector<study::FailedCheck>& failed,
   return j;
 }
 
-nlohmann::json StudyOptionsJson(const study::StudyOptions& o, const std::string& start_drive) {
+nlohmann::json OptimisationOptionsJson(const study::StudyOptions& o) {
   return {{"variant", o.variant},
           {"boom", crane::ToString(o.boom)},
           {"modes", o.boom == crane::BoomForm::kModal ? o.modes : 0},
           {"method", o.method},
           {"starts", o.starts},
           {"seed", o.seed},
-          {"threads", o.threads},
           {"max_evaluations", o.max_evaluations},
           {"initial_step", o.initial_step},
           {"penalty_weight", o.problem.penalty_weight},
-          {"elements", o.full_elements},
-          {"drive", start_drive},
-          {"optimise_rigid_too", o.optimise_rigid_too}};
+          {"elements", o.full_elements}};
+}
+
+nlohmann::json StudyOptionsJson(const study::StudyOptions& o, const std::string& start_drive) {
+  nlohmann::json j = OptimisationOptionsJson(o);
+  j["threads"] = o.threads;
+  j["drive"] = start_drive;
+  j["optimise_rigid_too"] = o.optimise_rigid_too;
+  return j;
 }
 
 nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenance& provenance) {

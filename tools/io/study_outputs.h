@@ -47,6 +47,11 @@ struct RunProvenance {
 nlohmann::json FailedChecksJson(const std::vector<study::FailedCheck>& failed,
                                 double verify_tolerance);
 
+// The options that decide an optimisation's numbers (variant, boom, modes, method, starts, seed,
+// max_evaluations, initial_step, penalty_weight, elements): the common part of the records below
+// and of a map's options (io::MapOptionsJson).
+nlohmann::json OptimisationOptionsJson(const study::StudyOptions& options);
+
 // The options of a study as its provenance records them (variant, boom, modes, method, starts,
 // seed, threads, max_evaluations, initial_step, penalty_weight, elements, drive, optimise_rigid_too):
 // `rfekit optimize` and the Python API's optimize write the same record.

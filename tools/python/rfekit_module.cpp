@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -38,6 +39,8 @@
 #include "rfe/rfe_model.h"
 #include "tools/io/drive_input.h"
 #include "tools/io/input_error.h"
+#include "tools/io/map_file.h"
+#include "tools/io/map_query.h"
 #include "tools/io/model_edit.h"
 #include "tools/io/model_file.h"
 #include "tools/io/study_outputs.h"
@@ -467,6 +470,61 @@ py::dict Optimize(const Model& model, const std::string& variant, const std::str
   return d;
 }
 
+// rfekit map query (tools/cli/map_command.cpp, io::QueryMap): the drive interpolated at `at`
+// (axis key -> value) and its run; with `refine`, optimised afresh from it. No files written;
+// `summary` is the CLI's summary.json without wall_seconds.
+py::dict MapQuery(const std::string& path, const std::map<std::string, double>& at, bool refine,
+                  int threads) {
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1, got " + std::to_string(threads));
+  const io::MapContents map = io::ReadMapFile(path);
+  const std::vector<double> point = io::MapPointOf(map.grid, at);
+  std::atomic<bool> stop{false};
+  io::MapQueryOptions options;
+  options.refine = refine;
+  options.threads = threads;
+  options.stop = &stop;
+  io::MapQueryResult q;
+  RunInterruptibly(&stop, [&] {
+    try {
+      q = io::QueryMap(map, path, point, options);
+    } catch (const std::out_of_range& e) {
+      throw std::invalid_argument(e.what());  // a point outside the grid is bad input
+    }
+  });
+  const std::string kind(q.model.crane->Kind());
+  py::dict d;
+  d["summary"] = FromJson(io::MapQuerySummaryJson(map, path, q));
+  d["point"] = at;
+  py::list nodes;
+  for (size_t k = 0; k < q.stencil.nodes.size(); ++k) {
+    const study::MapNodeResult& n = map.nodes[static_cast<size_t>(q.stencil.nodes[k])];
+    py::dict node;
+    node["node"] = n.node;
+    py::dict node_point;
+    const std::vector<double> values = map.grid.Point(n.node);
+    for (size_t i = 0; i < map.grid.axes.size(); ++i) node_point[py::str(map.grid.axes[i].key)] = values[i];
+    node["point"] = node_point;
+    node["weight"] = q.stencil.weights[k];
+    node["objective"] = n.objective_optimal;
+    node["feasible"] = n.feasible;
+    nodes.append(node);
+  }
+  d["nodes"] = nodes;
+  d["decision"] = Array(q.decision);
+  d["interpolated"] = RunDict(q.interpolated, q.drive_channels);
+  d["drive_csv"] = io::DriveCsvOf(q.parameterisation, q.decision, kind, q.options.variant);
+  d["refined"] = py::none();
+  d["refined_drive_csv"] = py::none();
+  if (q.refined) {
+    d["refined"] = RunDict(q.refined->optimal, q.drive_channels);
+    d["refined_drive_csv"] = io::DriveCsvOf(q.refined->parameterisation, q.refined->optimal.decision,
+                                            kind, q.options.variant);
+  }
+  d["variant"] = q.options.variant;
+  d["objective_name"] = map.layout.objective_name;
+  return d;
+}
+
 }  // namespace
 }  // namespace rfekit::python
 
@@ -539,6 +597,13 @@ PYBIND11_MODULE(_rfekit, m) {
         py::arg("threads"), py::arg("max_evaluations"), py::arg("initial_step"),
         py::arg("penalty_weight"), py::arg("elements"), py::arg("drive"), py::arg("rigid"),
         py::arg("verify"), py::arg("verify_tolerance"));
+  m.def("map_axes", [](const std::string& path) {
+    std::vector<std::string> names;
+    for (const auto& a : rfekit::io::ReadMapFile(path).grid.axes) names.push_back(a.key);
+    return names;
+  }, py::arg("path"));
+  m.def("map_query", &rp::MapQuery, py::arg("path"), py::arg("at"), py::arg("refine"),
+        py::arg("threads"));
   m.def("method_names", &rfekit::optim::MinimizerNames);
   m.attr("built_in_source") = std::string(rfekit::io::kBuiltinSourceName);
 }

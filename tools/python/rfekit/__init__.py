@@ -22,8 +22,9 @@ import numpy as np
 from . import _rfekit
 
 __all__ = [
-    "Model", "ModesResult", "Run", "OptimizeResult", "DriveFunction",
-    "load_model", "default_model", "modes", "simulate", "verify", "optimize", "method_names",
+    "Model", "ModesResult", "Run", "OptimizeResult", "MapQueryResult", "DriveFunction",
+    "load_model", "default_model", "modes", "simulate", "verify", "optimize", "map_query",
+    "method_names",
 ]
 
 Model = _rfekit.Model
@@ -273,5 +274,93 @@ def optimize(model: Optional[Model] = None, *, method: str = "", starts: int = 1
         rigid_optimal=_run(d["rigid_optimal"]),
         drive_csv=d["drive_csv"],
         wall_seconds=d["wall_seconds"],
+        failed_checks=[dict(c) for c in d["summary"]["result_checks"]["failed"]],
+    )
+
+
+@dataclasses.dataclass(repr=False)
+class MapQueryResult(_Repr):
+    """A query of a map of base functions (``rfekit map query``): the drive interpolated between
+    the optima around ``point``, run on the map's reduced model at that point.
+
+    ``nodes`` lists the surrounding grid nodes (``node``, ``point``, ``weight``, ``objective``
+    of the node's optimum, ``feasible``); ``interpolated`` is the run of the interpolated drive,
+    ``refined`` (with refine=True) the optimum found from it. ``failed_checks`` holds
+    ``interpolated_feasible`` (or ``refined_feasible``) when the drive to use violates a
+    constraint; where the command line exits with code 3, ``checks_passed`` is False.
+    """
+
+    point: Dict[str, float]
+    objective_name: str
+    objective: float
+    feasible: bool
+    nodes: List[Dict[str, Any]]
+    decision: np.ndarray
+    drives: Dict[str, DriveFunction]
+    interpolated: Run = dataclasses.field(repr=False)
+    refined: Optional[Run] = dataclasses.field(repr=False, default=None)
+    variant: str = ""
+    summary: Dict[str, Any] = dataclasses.field(repr=False, default_factory=dict)
+    drive_csv: str = dataclasses.field(repr=False, default="")
+    refined_drive_csv: Optional[str] = dataclasses.field(repr=False, default=None)
+    failed_checks: List[Dict[str, str]] = dataclasses.field(default_factory=list)
+
+    @property
+    def checks_passed(self) -> bool:
+        """True when the drive to use satisfies every constraint (the command line's exit 0)."""
+        return not self.failed_checks
+
+    def write_drive_csv(self, path: PathLike) -> None:
+        """drive.csv of the interpolated drive (as ``rfekit map query`` writes it)."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.drive_csv)
+
+
+def map_query(path: PathLike, at: Optional[Dict[str, float]] = None, *, refine: bool = False,
+              threads: int = 1, **axes: float) -> MapQueryResult:
+    """The drive of a map of base functions (``rfekit map build``) at a point, simulated.
+
+    The point gives a value for every axis of the map, as a dict ``at`` keyed by the axes'
+    model-file keys, as keywords, or both::
+
+        q = rfekit.map_query("map.h5", {"load.mass": 9000, "deck.heave_amplitude": 0.75})
+        q = rfekit.map_query("map.h5", load_mass=9000, deck_heave_amplitude=0.75)
+
+    A keyword names an axis with its dots written as underscores (when exactly one axis fits).
+    refine: also optimise afresh from the interpolated drive (``--refine``); threads: its
+    worker threads. A point outside the grid or a missing axis raises ValueError naming the axis.
+    """
+    point: Dict[str, float] = {k: float(v) for k, v in (at or {}).items()}
+    if axes:
+        names = list(_rfekit.map_axes(os.fspath(path)))
+        for keyword, value in axes.items():
+            matches = [n for n in names if n == keyword or n.replace(".", "_") == keyword]
+            if len(matches) != 1:
+                raise ValueError(f"map_query: {keyword!r} names no axis of the map "
+                                 f"(its axes: {', '.join(names)})" if not matches else
+                                 f"map_query: {keyword!r} fits several axes: {', '.join(matches)}")
+            if matches[0] in point:
+                raise ValueError(f"map_query: {matches[0]} is given twice")
+            point[matches[0]] = float(value)
+    d = _rfekit.map_query(os.fspath(path), point, refine, threads)
+    interpolated = _run(d["interpolated"])
+    interpolated.variant = d["variant"]
+    refined = _run(d["refined"])
+    if refined is not None:
+        refined.variant = d["variant"]
+    return MapQueryResult(
+        point=dict(d["point"]),
+        objective_name=d["objective_name"],
+        objective=interpolated.objective,
+        feasible=interpolated.feasible,
+        nodes=[dict(n) for n in d["nodes"]],
+        decision=d["decision"],
+        drives=interpolated.drives,
+        interpolated=interpolated,
+        refined=refined,
+        variant=d["variant"],
+        summary=d["summary"],
+        drive_csv=d["drive_csv"],
+        refined_drive_csv=d["refined_drive_csv"],
         failed_checks=[dict(c) for c in d["summary"]["result_checks"]["failed"]],
     )
