@@ -1,5 +1,6 @@
-# libFuzzer targets for the two text readers (issue 7): the model-file loader and the drive-CSV
-# reader. Only with -DRFEKIT_BUILD_FUZZERS=ON and clang; see docs/reliability.md for the commands.
+# libFuzzer targets for the text readers (issue 7): the model-file loader (every crane kind's
+# loader behind the registry), the drive-CSV reader, and the command-line parser with every
+# subcommand's options (issue 17). Only with -DRFEKIT_BUILD_FUZZERS=ON and clang; see docs/reliability.md for the commands.
 # The targets link rfekit::io (the model-file layer, the crane-kind registry and, through it,
 # each kind's loader in rfekit::crane). The libraries that hold the readers, rfekit::io and
 # rfekit::crane, are compiled with coverage instrumentation (-fsanitize=fuzzer-no-link) and the
@@ -17,7 +18,7 @@ set(RFEKIT_FUZZ_LIBRARY_FLAGS -fsanitize=fuzzer-no-link,address,undefined
 
 # The readers' libraries, instrumented; whatever links them (the fuzzers, and the rfekit
 # executable of this build) links the sanitizer runtimes.
-foreach(library rfekit_io rfekit_crane)
+foreach(library rfekit_io rfekit_crane rfekit_cli)
   target_compile_options(${library} PRIVATE ${RFEKIT_FUZZ_LIBRARY_FLAGS})
   target_link_options(${library} INTERFACE -fsanitize=address,undefined)
 endforeach()
@@ -31,6 +32,8 @@ endfunction()
 
 rfekit_add_fuzzer(rfekit_model_file_fuzzer model_file_fuzzer.cpp)
 rfekit_add_fuzzer(rfekit_drive_csv_fuzzer drive_csv_fuzzer.cpp)
+rfekit_add_fuzzer(rfekit_command_line_fuzzer command_line_fuzzer.cpp)
+target_link_libraries(rfekit_command_line_fuzzer PRIVATE rfekit::cli)
 
 # `fuzz_smoke` target: runs each fuzzer for RFEKIT_FUZZ_SECONDS on a fresh copy of its seeds
 # (tests/fuzz/run_fuzzers.sh does the same from the command line).
@@ -38,5 +41,5 @@ set(RFEKIT_FUZZ_SECONDS 60 CACHE STRING "Seconds per fuzzer for the fuzz_smoke t
 add_custom_target(fuzz_smoke
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzers.sh ${CMAKE_CURRENT_BINARY_DIR}
           ${RFEKIT_FUZZ_SECONDS}
-  DEPENDS rfekit_model_file_fuzzer rfekit_drive_csv_fuzzer
+  DEPENDS rfekit_model_file_fuzzer rfekit_drive_csv_fuzzer rfekit_command_line_fuzzer
   USES_TERMINAL)

@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "crane/aframe/aframe_crane.h"
 #include "crane/onshore/onshore_crane.h"
 #include "tools/io/input_error.h"
 #include "tools/io/model_file.h"
@@ -53,6 +54,19 @@ void CheckOnshore(const rfekit::crane::onshore::OnshoreCraneParams& p) {
   Check(static_cast<int>(p.torque_drive.initial.size()) == p.lift.n1 + p.lift.n2 + 1);
 }
 
+void CheckAFrame(const rfekit::crane::aframe::AFrameParams& p) {
+  CheckBeam(p.boom);
+  Check(std::isfinite(p.gravity) && p.gravity > 0.0);
+  Check(p.frame.min_angle < p.frame.max_angle);
+  Check(p.frame.angle >= p.frame.min_angle && p.frame.angle <= p.frame.max_angle);
+  Check(std::isfinite(p.load.mass) && p.load.mass > 0.0);
+  Check(std::isfinite(p.rope.EA) && p.rope.EA > 0.0 && p.rope.free_length > 0.0);
+  Check(p.winch.radius > 0.0 && p.winch.inertia > 0.0 && p.winch.min_torque < p.winch.max_torque);
+  Check(p.motion.duration > 0.0 && p.motion.gamma_intervals >= 1 && p.motion.alpha_intervals >= 1);
+  Check(p.integration.dt > 0.0 && p.integration.dt <= p.motion.duration);
+  Check(p.integration.output_dt >= p.integration.dt);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -64,6 +78,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             dynamic_cast<const rfekit::crane::onshore::OnshoreCrane*>(m.crane.get())) {
       Check(onshore->Kind() == "onshore");
       CheckOnshore(onshore->Params());
+    } else if (const auto* aframe =
+                   dynamic_cast<const rfekit::crane::aframe::AFrameCrane*>(m.crane.get())) {
+      Check(aframe->Kind() == "aframe");
+      CheckAFrame(aframe->Params());
+    } else {
+      Check(false);  // a kind this harness does not know: add its invariants here
     }
     // The loader validated the criteria in every variant: asking for them again cannot fail.
     for (const std::string& variant : m.crane->Variants()) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Runs the two libFuzzer targets for a bounded time each (docs/reliability.md, issue 7):
+# Runs the three libFuzzer targets for a bounded time each (docs/reliability.md, issues 7, 17):
 #   bash tests/fuzz/run_fuzzers.sh BUILD_DIR/tests/fuzz [SECONDS_PER_FUZZER=60]
-# Seeds: examples/, tests/data/ (good and bad inputs) and the regression inputs in
+# Seeds: examples/, tests/data/ (good and bad inputs), the corpus kept in the repository
+# (tests/fuzz/corpus/<kind>/, minimised from long runs) and the regression inputs in
 # tests/fuzz/regressions/ (each first replayed once: a regression fails the run). The growing
 # corpus is kept in BUILD_DIR/tests/fuzz/corpus/<target>; crash inputs land in
 # BUILD_DIR/tests/fuzz/artifacts/ and make this script exit non-zero.
@@ -14,7 +15,7 @@ run() {
   local target="$1" kind="$2"; shift 2
   local corpus="$fuzz_dir/corpus/$target" seeds="$fuzz_dir/seeds/$target"
   mkdir -p "$corpus" "$seeds" "$fuzz_dir/artifacts"
-  for pattern in "$@"; do
+  for pattern in "$@" "$src/tests/fuzz/corpus/$kind/*"; do
     for f in $pattern; do [ -f "$f" ] && cp -f "$f" "$seeds/"; done
   done
   local regressions=("$src"/tests/fuzz/regressions/"$kind"/*)
@@ -35,3 +36,4 @@ run() {
 run rfekit_model_file_fuzzer model_file "$src/examples/*.toml" "$src/tests/data/*.toml" \
   "$src/tests/data/bad/*.toml"
 run rfekit_drive_csv_fuzzer drive_csv "$src/tests/data/*.csv" "$src/tests/data/bad/*.csv"
+run rfekit_command_line_fuzzer command_line

@@ -2,7 +2,13 @@
 // and every bad option is run through the rfekit binary; each must exit with code 2, print one
 // message (plus at most a hint line) naming the file:line:column (or the option), the key, what was
 // expected and what was found, and write nothing to the output folder.
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
 
 #include <algorithm>
 #include <filesystem>
@@ -15,6 +21,8 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/run_command.h"
+#include "tools/cli/cli.h"
+#include "tools/cli/command_line.h"
 #include "tools/io/drive_csv.h"
 #include "tools/io/input_error.h"
 #include "tools/io/model_file.h"
@@ -290,6 +298,15 @@ const BadOption kBadOptions[] = {
     {"IntegerOverflow", "optimize --threads 99999999999",
      {"--threads expects an integer, got '99999999999'"}},
     {"MissingArgument", "simulate --dt", {"--dt", "missing"}},
+    // Arguments are quoted back with their control characters escaped (ESC, BEL).
+    {"ControlCharacterInValue", "simulate --dt \"$(printf '1\\033x')\"",
+     {"--dt expects a number (s), got '1\\x1bx'"}},
+    // Boost's message substitution looped forever on a token holding a placeholder (fuzzer).
+    {"PlaceholderInValue", "simulate --dt %value%", {"--dt expects a number (s), got '%value%'"}},
+    {"PlaceholderInOption", "optimize --start%canonical_option%s 4",
+     {"unrecognised option '--start%canonical_option%s'"}},
+    {"ControlCharacterInFileName", "simulate \"$(printf 'a\\007b.toml')\"",
+     {"a\\x07b.toml: error: expected a readable file, found no such file"}},
     {"DtOutOfRange", "simulate --dt 5", {"--dt must be in [1e-07, 0.1], got 5"}},
     {"DtNegative", "simulate --dt -0.001", {"--dt"}},
     {"DtNaN", "simulate --dt nan", {"--dt"}},
@@ -386,6 +403,55 @@ TEST(FuzzRegression, ModelFileInputsLoadOrAreRejectedCleanly) {
         EXPECT_EQ(e.hint().find('\n'), std::string::npos) << what;
       }
     }
+  }
+}
+
+// The command-line fuzzer's inputs (tests/fuzz/command_line_fuzzer.cpp: the first byte picks the
+// command of AllCommandSpecs, the rest are arguments split at newlines). Each one hung Boost's
+// message formatting once, so each is parsed in a child process with a deadline.
+TEST(FuzzRegression, CommandLineInputsParseOrAreRejectedCleanly) {
+  const std::vector<CommandSpec> specs = AllCommandSpecs();
+  const auto files = RegressionInputs("command_line");
+  EXPECT_FALSE(files.empty());
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    const std::string text = io::ReadInputFile(f);
+    ASSERT_FALSE(text.empty());
+    const CommandSpec& spec = specs[static_cast<unsigned char>(text[0]) % specs.size()];
+    std::vector<std::string> args(1);
+    for (size_t i = 1; i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        args.emplace_back();
+      } else {
+        args.back() += text[i];
+      }
+    }
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      if (std::freopen("/dev/null", "w", stdout) == nullptr) ::_exit(5);
+      try {
+        (void)ParseCommandLine(spec, args);
+        ::_exit(0);
+      } catch (const UsageError& e) {
+        ::_exit(std::string(e.what()).empty() ? 3 : 0);
+      } catch (...) {
+        ::_exit(4);
+      }
+    }
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kTimeoutSeconds);
+    while (::waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        FAIL() << "parsing did not end within " << kTimeoutSeconds << " s";
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "3: an empty message, 4: another exception than UsageError";
   }
 }
 

@@ -325,6 +325,15 @@ TEST(DriveCsv, ADriveOfAnotherKindOrVariantIsRefusedAtItsLine) {
   EXPECT_NO_THROW(CheckDriveMatches(plain, "offshore", "acceleration"));
 }
 
+TEST(DriveCsv, ControlCharactersQuotedFromTheFileAreEscaped) {
+  // An ESC in a column name would otherwise reach the terminal through the message.
+  const std::string message = What([&] {
+    (void)ReadDriveCsvFromString("t,tor\x1bque\n0,1\n9,1\n", "d.csv", {"torque"}, "onshore", "torque");
+  });
+  EXPECT_THAT(message, HasSubstr("found column 'tor\\x1bque'"));
+  for (const char c : message) EXPECT_TRUE(c == '\n' || static_cast<unsigned char>(c) >= 0x20) << message;
+}
+
 TEST(DriveCsv, DriveCsvTextReadsBackExactly) {
   const std::vector<DriveCsvChannel> one = {
       {"torque", "m_N g r_b", {0.0, 1.125, 9.0}, {0.05, 1.0 / 3.0, 0.7}}};

@@ -13,8 +13,9 @@
 
 namespace rfekit::cli {
 
-int RunBenchCommand(const std::vector<std::string>& args) {
-  OptionSet options;
+CommandSpec BenchSpec() {
+  CommandSpec spec{"bench", "[MODEL] [options]", "rfekit bench --json bench.json --sweep 20,50,100", {}};
+  OptionSet& options = spec.options;
   options.Text("json", "write the JSON to FILE ('-' for stdout)")
       .Text("variant", "drive variant (default: the kind's first)", "")
       .Integer("repeat", "runs per model (median)", 3)
@@ -24,8 +25,12 @@ int RunBenchCommand(const std::vector<std::string>& args) {
       .Text("sweep", "also time the full model (CVODE) at these element counts, e.g. 10,20,50,100,200,500")
       .Text("plot", "with --sweep: log-log PNG of cost against the element count")
       .Flag("quiet", "no progress on stderr");
-  const auto parsed = ParseCommandLine("bench", "[MODEL] [options]", options, args,
-                                       "rfekit bench --json bench.json --sweep 20,50,100");
+  return spec;
+}
+
+int RunBenchCommand(const std::vector<std::string>& args) {
+  const CommandSpec command_line = BenchSpec();
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
   study::BenchOptions bench;
   bench.repeat = parsed.Integer("repeat", 1, 1000);

@@ -6,6 +6,7 @@
 #include <boost/program_options/errors.hpp>
 
 #include "rfekit/version.h"
+#include "tools/cli/command_line.h"
 #include "tools/io/input_error.h"
 
 namespace rfekit::cli {
@@ -23,6 +24,22 @@ const std::vector<Command>& Commands() {
       {"map", "map of base functions: build one over a grid (threads, MPI), query it", RunMapCommand},
   };
   return commands;
+}
+
+UsageError::UsageError(const std::string& message)
+    : std::runtime_error(io::PrintableText(message)) {}
+
+std::vector<CommandSpec> AllCommandSpecs() {
+  std::vector<CommandSpec> specs;
+  specs.push_back(ModesSpec());
+  specs.push_back(SimulateSpec(false));
+  specs.push_back(OptimizeSpec());
+  specs.push_back(SimulateSpec(true));
+  specs.push_back(BenchSpec());
+  specs.push_back(ReductionSpec());
+  specs.push_back(MapBuildSpec());
+  specs.push_back(MapQuerySpec());
+  return specs;
 }
 
 namespace {
@@ -68,7 +85,7 @@ int RunCli(const std::vector<std::string>& args) {
     names.push_back(c.name);
   }
   if (command == nullptr) {
-    std::cerr << "rfekit: error: unknown command '" << first << "'\n";
+    std::cerr << "rfekit: error: unknown command '" << io::PrintableText(first) << "'\n";
     const std::string hint = io::NearestNameHint(first, names, "commands");
     if (!hint.empty()) std::cerr << "  hint: " << hint << "\n";
     std::cerr << "\n";
@@ -86,7 +103,7 @@ int RunCli(const std::vector<std::string>& args) {
               << "(see 'rfekit " << command->name << " --help')\n";
     return kExitBadInput;
   } catch (const boost::program_options::error& e) {
-    std::cerr << "rfekit " << command->name << ": error: " << e.what() << "\n"
+    std::cerr << "rfekit " << command->name << ": error: " << io::PrintableText(e.what()) << "\n"
               << "(see 'rfekit " << command->name << " --help')\n";
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {

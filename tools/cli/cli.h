@@ -20,9 +20,10 @@ inline constexpr int kExitCheckFailed = 3;
 
 // Thrown for bad command-line usage (unknown option, wrong type, out-of-range or contradictory
 // options). Mapped to exit code 2; the message names the option.
+// Control characters of the message (an argument quoted back) are escaped (io::PrintableText).
 class UsageError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit UsageError(const std::string& message);
 };
 
 // Thrown when a run fails (divergence, solver failure): exit code 1.
@@ -53,5 +54,18 @@ int RunVerifyCommand(const std::vector<std::string>& args);
 int RunBenchCommand(const std::vector<std::string>& args);
 int RunReductionCommand(const std::vector<std::string>& args);
 int RunMapCommand(const std::vector<std::string>& args);  // map build, map query
+
+struct CommandSpec;  // tools/cli/command_line.h
+
+// Each command's command line (name, synopsis, example, options), as its Run*Command parses it.
+CommandSpec ModesSpec();
+CommandSpec SimulateSpec(bool verify);  // verify: `rfekit verify`
+CommandSpec OptimizeSpec();
+CommandSpec BenchSpec();
+CommandSpec ReductionSpec();
+CommandSpec MapBuildSpec();
+CommandSpec MapQuerySpec();
+// All of them, in the order of Commands() (map build and map query for map).
+std::vector<CommandSpec> AllCommandSpecs();
 
 }  // namespace rfekit::cli

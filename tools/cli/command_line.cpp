@@ -16,6 +16,7 @@ namespace rfekit::cli {
 OptionSet& OptionSet::Flag(const std::string& name, const std::string& help) {
   description_.add_options()(name.c_str(), po::bool_switch(), help.c_str());
   expected_[name] = "no value";
+  kinds_[name] = Kind::kFlag;
   return *this;
 }
 
@@ -25,6 +26,7 @@ OptionSet& OptionSet::Text(const std::string& name, const std::string& help,
   if (fallback) v->default_value(*fallback);
   description_.add_options()(name.c_str(), v, help.c_str());
   expected_[name] = "a value";
+  kinds_[name] = Kind::kText;
   return *this;
 }
 
@@ -32,6 +34,7 @@ OptionSet& OptionSet::TextList(const std::string& name, const std::string& help)
   description_.add_options()(name.c_str(), po::value<std::vector<std::string>>()->composing(),
                              help.c_str());
   expected_[name] = "a value";
+  kinds_[name] = Kind::kTextList;
   return *this;
 }
 
@@ -41,6 +44,7 @@ OptionSet& OptionSet::Integer(const std::string& name, const std::string& help,
   if (fallback) v->default_value(*fallback);
   description_.add_options()(name.c_str(), v, help.c_str());
   expected_[name] = "an integer";
+  kinds_[name] = Kind::kInteger;
   return *this;
 }
 
@@ -49,6 +53,7 @@ OptionSet& OptionSet::Unsigned(const std::string& name, const std::string& help,
   description_.add_options()(name.c_str(), po::value<std::uint64_t>()->default_value(fallback),
                              help.c_str());
   expected_[name] = "a non-negative integer";
+  kinds_[name] = Kind::kUnsigned;
   return *this;
 }
 
@@ -60,6 +65,7 @@ OptionSet& OptionSet::Real(const std::string& name, const std::string& unit,
   const std::string text = help + (unit == "-" ? "" : " [" + unit + "]");
   description_.add_options()(name.c_str(), v, text.c_str());
   expected_[name] = unit == "-" ? "a number" : "a number (" + unit + ")";
+  kinds_[name] = Kind::kReal;
   return *this;
 }
 
@@ -93,9 +99,41 @@ std::string ParsedCommandLine::Choice(const std::string& name,
   throw UsageError("--" + name + " must be " + list + ", got '" + v + "'");
 }
 
+namespace {
+
+// Boost 1.74's error messages substitute placeholders (%value%, %canonical_option%, ...) in a loop
+// that never ends when the user's token itself holds one: `rfekit simulate --dt %value%` hung
+// (found by the command-line fuzzer, tests/fuzz/regressions/command_line/). Boost therefore never
+// sees a '%': each is swapped for a private-use character (U+E000) in the arguments and swapped
+// back in every text value and message.
+constexpr std::string_view kPercent = "%";
+constexpr std::string_view kPercentStandIn = "\xEE\x80\x80";
+
+std::string Swap(std::string text, std::string_view from, std::string_view to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+void RestorePercent(po::variables_map& vm) {
+  for (auto& [name, variable] : vm) {
+    boost::any& value = const_cast<po::variable_value&>(variable).value();
+    if (auto* text = boost::any_cast<std::string>(&value)) {
+      *text = Swap(*text, kPercentStandIn, kPercent);
+    } else if (auto* list = boost::any_cast<std::vector<std::string>>(&value)) {
+      for (auto& item : *list) item = Swap(item, kPercentStandIn, kPercent);
+    }
+  }
+}
+
+}  // namespace
+
 ParsedCommandLine ParseCommandLine(const std::string& command, const std::string& usage,
-                                   const OptionSet& options, const std::vector<std::string>& args,
+                                   const OptionSet& options, const std::vector<std::string>& raw_args,
                                    const std::string& example) {
+  std::vector<std::string> args;
+  for (const auto& a : raw_args) args.push_back(Swap(a, kPercent, kPercentStandIn));
   po::options_description all("options");
   all.add_options()("help,h", "print this help and exit")(
       "strict", po::bool_switch(), "plausibility warnings of the model file are errors (exit 2)");
@@ -121,18 +159,23 @@ ParsedCommandLine ParseCommandLine(const std::string& command, const std::string
       return parsed;
     }
     po::notify(parsed.vm_);
+    RestorePercent(parsed.vm_);
   } catch (const po::invalid_option_value& e) {
-    std::string name = e.get_option_name();
+    std::string name = Swap(e.get_option_name(), kPercentStandIn, kPercent);
     while (!name.empty() && name.front() == '-') name.erase(0, 1);
-    std::string value = e.what();
+    std::string value = Swap(e.what(), kPercentStandIn, kPercent);
     const auto a = value.find("('"), b = value.find("')");
     value = a != std::string::npos && b != std::string::npos && b > a ? value.substr(a + 2, b - a - 2) : "?";
     throw UsageError("--" + name + " expects " + options.Expected(name) + ", got '" + value + "'");
   } catch (const po::error& e) {
-    throw UsageError(e.what());
+    throw UsageError(Swap(e.what(), kPercentStandIn, kPercent));
   }
   if (parsed.vm_.count("model")) parsed.model = parsed.vm_["model"].as<std::string>();
   return parsed;
+}
+
+ParsedCommandLine ParseCommandLine(const CommandSpec& spec, const std::vector<std::string>& args) {
+  return ParseCommandLine(spec.command, spec.usage, spec.options, args, spec.example);
 }
 
 void RequireRange(const std::string& option, double value, double low, double high) {

@@ -40,9 +40,25 @@ class OptionSet {
   // "an integer", "a number (s)", ...
   std::string Expected(const std::string& name) const;
 
+  // What each option holds, for code that reads every option of a set (the CLI-parser fuzz
+  // target): name -> kind.
+  enum class Kind { kFlag, kText, kTextList, kInteger, kUnsigned, kReal };
+  const std::map<std::string, Kind>& Kinds() const { return kinds_; }
+
  private:
   po::options_description description_{"options"};
   std::map<std::string, std::string> expected_;
+  std::map<std::string, Kind> kinds_;
+};
+
+// A subcommand's command line: its name ("simulate", "map build"), synopsis, example and options.
+// Each command builds its own (the *Spec functions of cli.h) and parses with it; the CLI-parser
+// fuzz target (tests/fuzz/command_line_fuzzer.cpp) parses with every one of them.
+struct CommandSpec {
+  std::string command;
+  std::string usage;    // the synopsis after "rfekit COMMAND"
+  std::string example;  // an example invocation, printed by --help
+  OptionSet options;
 };
 
 class ParsedCommandLine {
@@ -75,6 +91,9 @@ class ParsedCommandLine {
 ParsedCommandLine ParseCommandLine(const std::string& command, const std::string& usage,
                                    const OptionSet& options, const std::vector<std::string>& args,
                                    const std::string& example = {});
+
+// The same with a command's spec; `spec` must outlive the result.
+ParsedCommandLine ParseCommandLine(const CommandSpec& spec, const std::vector<std::string>& args);
 
 // Throws UsageError("--NAME must be ...") unless low <= value <= high.
 void RequireRange(const std::string& option, double value, double low, double high);

@@ -168,31 +168,8 @@ class MpiSession {
 };
 
 int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
-  std::string methods;
-  for (const auto& m : optim::MinimizerNames()) methods += (methods.empty() ? "" : ", ") + m;
-  OptionSet options;
-  options.TextList("axis", "a grid axis KEY=V1,V2,... (a numeric model-file key and its values, "
-                           "increasing; repeat for more axes: the grid is their tensor product)")
-      .Text("variant", "drive variant of the crane kind (default: the kind's first)", "")
-      .Text("boom", "reduced model to optimise on: rigid or modal", "modal")
-      .Integer("modes", "modal coordinates m (0 = rigid boom)", 3)
-      .Text("method", "optimiser: " + methods + " (default: the crane kind's suggestion)")
-      .Integer("starts", "multi-start runs K per node (start 1 = the model's drive)", 1)
-      .Unsigned("seed", "seed of the multi-start points", 1)
-      .Integer("max-evaluations", "evaluation budget per start (default: the crane kind's suggestion)")
-      .Flag("verify", "replay every node's optimum on the full RFE model")
-      .Integer("threads", "nodes computed at once (each optimisation single-threaded)", DefaultThreads())
-      .Text("out", "the map file (HDF5); finished nodes are kept in OUT.nodes/ until it is written",
-            "map.h5")
-      .Flag("resume", "continue an interrupted build: keep the finished nodes in OUT.nodes/ "
-                      "(refused when they were made with another model, axes or options)")
-      .Integer("max-nodes", "compute at most this many nodes in this run (per process), then stop; "
-                            "continue later with --resume")
-      .Flag("quiet", "no progress output on stderr");
-  const auto parsed = ParseCommandLine(
-      "map build", "[MODEL] --axis KEY=V1,V2,... [--axis ...] [options]", options, args,
-      "rfekit map build examples/onshore.toml --axis load.mass=8000,10000,12000 "
-      "--axis deck.heave_amplitude=0.5,1 --boom rigid --out map.h5");
+  const CommandSpec command_line = MapBuildSpec();
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
   const auto start = std::chrono::steady_clock::now();
 
@@ -449,15 +426,8 @@ int RunMapBuild(const std::vector<std::string>& args, const MpiSession& mpi) {
 }
 
 int RunMapQuery(const std::vector<std::string>& args) {
-  OptionSet options;
-  options.TextList("at", "the query point KEY=V, once for every axis of the map")
-      .Text("out", "output folder", "out/map-query")
-      .Flag("refine", "also optimise afresh from the interpolated drive and report the difference")
-      .Integer("threads", "worker threads of --refine", DefaultThreads())
-      .Flag("quiet", "no progress output on stderr");
-  const auto parsed = ParseCommandLine("map query", "MAP.h5 --at KEY=V ... [options]", options, args,
-                                       "rfekit map query map.h5 --at load.mass=9000 --at "
-                                       "deck.heave_amplitude=0.75");
+  const CommandSpec command_line = MapQuerySpec();
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
   if (!parsed.model) throw UsageError("the map file (MAP.h5) is missing");
   const auto start = std::chrono::steady_clock::now();
@@ -547,6 +517,44 @@ int RunMapQuery(const std::vector<std::string>& args) {
 }
 
 }  // namespace
+
+CommandSpec MapBuildSpec() {
+  std::string methods;
+  for (const auto& m : optim::MinimizerNames()) methods += (methods.empty() ? "" : ", ") + m;
+  CommandSpec spec{"map build", "[MODEL] --axis KEY=V1,V2,... [--axis ...] [options]", "rfekit map build examples/onshore.toml --axis load.mass=8000,10000,12000 "
+                    "--axis deck.heave_amplitude=0.5,1 --boom rigid --out map.h5", {}};
+  OptionSet& options = spec.options;
+  options.TextList("axis", "a grid axis KEY=V1,V2,... (a numeric model-file key and its values, "
+                           "increasing; repeat for more axes: the grid is their tensor product)")
+      .Text("variant", "drive variant of the crane kind (default: the kind's first)", "")
+      .Text("boom", "reduced model to optimise on: rigid or modal", "modal")
+      .Integer("modes", "modal coordinates m (0 = rigid boom)", 3)
+      .Text("method", "optimiser: " + methods + " (default: the crane kind's suggestion)")
+      .Integer("starts", "multi-start runs K per node (start 1 = the model's drive)", 1)
+      .Unsigned("seed", "seed of the multi-start points", 1)
+      .Integer("max-evaluations", "evaluation budget per start (default: the crane kind's suggestion)")
+      .Flag("verify", "replay every node's optimum on the full RFE model")
+      .Integer("threads", "nodes computed at once (each optimisation single-threaded)", DefaultThreads())
+      .Text("out", "the map file (HDF5); finished nodes are kept in OUT.nodes/ until it is written",
+            "map.h5")
+      .Flag("resume", "continue an interrupted build: keep the finished nodes in OUT.nodes/ "
+                      "(refused when they were made with another model, axes or options)")
+      .Integer("max-nodes", "compute at most this many nodes in this run (per process), then stop; "
+                            "continue later with --resume")
+      .Flag("quiet", "no progress output on stderr");
+  return spec;
+}
+
+CommandSpec MapQuerySpec() {
+  CommandSpec spec{"map query", "MAP.h5 --at KEY=V ... [options]", "rfekit map query map.h5 --at load.mass=9000 --at deck.heave_amplitude=0.75", {}};
+  OptionSet& options = spec.options;
+  options.TextList("at", "the query point KEY=V, once for every axis of the map")
+      .Text("out", "output folder", "out/map-query")
+      .Flag("refine", "also optimise afresh from the interpolated drive and report the difference")
+      .Integer("threads", "worker threads of --refine", DefaultThreads())
+      .Flag("quiet", "no progress output on stderr");
+  return spec;
+}
 
 int RunMapCommand(const std::vector<std::string>& args) {
   const std::string usage =

@@ -17,16 +17,21 @@
 
 namespace rfekit::cli {
 
-int RunModesCommand(const std::vector<std::string>& args) {
-  OptionSet options;
+CommandSpec ModesSpec() {
+  CommandSpec spec{"modes", "[MODEL] [options]", "rfekit modes examples/onshore.toml --elements 200 --modes 4", {}};
+  OptionSet& options = spec.options;
   options.Integer("elements", "primary division of the boom (overrides the model's)")
       .Integer("modes", "number of modes K", 6)
       .Text("method", "eigen-solver: auto, dense or sparse", "auto")
       .Text("json", "write the JSON to FILE ('-' for stdout)")
       .Text("out", "output folder (modes.json when --json is not given)", "out/modes")
       .Flag("quiet", "no table on stdout");
-  const auto parsed = ParseCommandLine("modes", "[MODEL] [options]", options, args,
-                                       "rfekit modes examples/onshore.toml --elements 200 --modes 4");
+  return spec;
+}
+
+int RunModesCommand(const std::vector<std::string>& args) {
+  const CommandSpec command_line = ModesSpec();
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
 
   rfe::BeamSpec spec;

@@ -16,10 +16,11 @@
 
 namespace rfekit::cli {
 
-int RunOptimizeCommand(const std::vector<std::string>& args) {
+CommandSpec OptimizeSpec() {
   std::string methods;
   for (const auto& m : optim::MinimizerNames()) methods += (methods.empty() ? "" : ", ") + m;
-  OptionSet options;
+  CommandSpec spec{"optimize", "[MODEL] [options]", "rfekit optimize examples/onshore.toml --variant acceleration", {}};
+  OptionSet& options = spec.options;
   options.Text("variant", "drive variant of the crane kind (e.g. torque or acceleration; default: "
                           "the kind's first)", "")
       .Text("boom", "reduced model to optimise on: rigid or modal", "modal")
@@ -48,8 +49,12 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
       .Integer("phase-grid", "phases the robust and the nominal drive are compared on", 36)
       .Text("out", "output folder", "out/optimize")
       .Flag("quiet", "no progress output on stderr");
-  const auto parsed = ParseCommandLine("optimize", "[MODEL] [options]", options, args,
-                                       "rfekit optimize examples/onshore.toml --variant acceleration");
+  return spec;
+}
+
+int RunOptimizeCommand(const std::vector<std::string>& args) {
+  const CommandSpec command_line = OptimizeSpec();
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
 
   const io::LoadedModel file = LoadCommandModel(parsed);

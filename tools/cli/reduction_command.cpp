@@ -55,8 +55,9 @@ std::vector<crane::ComparedOutput> ParseTolerances(const std::string& text,
 
 }  // namespace
 
-int RunReductionCommand(const std::vector<std::string>& args) {
-  OptionSet options;
+CommandSpec ReductionSpec() {
+  CommandSpec spec{"reduction", "[MODEL] [options]", "rfekit reduction --modes-max 4 --tolerance y_N=0.002", {}};
+  OptionSet& options = spec.options;
   options.Integer("modes-max", "largest m studied (m = 0..K)", 6)
       .Integer("elements", "sdes of the RFE boom (overrides the model's)")
       .Text("drive", "drive CSV (t and one column per drive channel); default: the model's initial drive")
@@ -66,8 +67,12 @@ int RunReductionCommand(const std::vector<std::string>& args) {
                          "rope_force=1%,y_N=0.001")
       .Text("out", "output folder", "out/reduction")
       .Flag("quiet", "no progress on stderr, no summary on stdout");
-  const auto parsed = ParseCommandLine("reduction", "[MODEL] [options]", options, args,
-                                       "rfekit reduction --modes-max 4 --tolerance y_N=0.002");
+  return spec;
+}
+
+int RunReductionCommand(const std::vector<std::string>& args) {
+  const CommandSpec command_line = ReductionSpec();
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
 
   study::ReductionOptions study;

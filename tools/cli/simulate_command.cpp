@@ -25,26 +25,8 @@ crane::IntegratorKind ParseIntegrator(const ParsedCommandLine& parsed) {
 }
 
 int RunSimulation(const std::string& command, const std::vector<std::string>& args, bool verify) {
-  OptionSet options;
-  if (!verify) {
-    options.Text("boom", "boom model: rigid, modal or full", "modal")
-        .Integer("modes", "modal coordinates m (--boom modal; 0 = rigid)", 3);
-  }
-  options.Text("variant", "drive variant of the crane kind (e.g. torque or acceleration; "
-                          "default: the --drive file's, else the kind's first)", "")
-      .Text("drive", verify ? "drive CSV (required): t and one column per drive channel, in the "
-                              "channels' units (written by rfekit optimize as drive.csv)"
-                            : "drive CSV (t and one column per drive channel); default: the "
-                              "model's initial drive")
-      .Integer("elements", "sdes of the RFE boom (overrides the model's)")
-      .Real("dt", "s", "RK4 step (default: the model's integration.dt)")
-      .Text("integrator", "default (RK4 for reduced, CVODE for full), rk4, dopri5 or cvode", "default")
-      .Text("out", "output folder", "out/" + command)
-      .Flag("quiet", "no summary line on stdout");
-  const auto parsed = ParseCommandLine(
-      command, verify ? "MODEL --drive CSV [options]" : "[MODEL] [options]", options, args,
-      verify ? "rfekit verify examples/onshore.toml --drive out/optimize/drive.csv"
-             : "rfekit simulate examples/onshore.toml --boom full --variant acceleration");
+  const CommandSpec command_line = SimulateSpec(verify);
+  const auto parsed = ParseCommandLine(command_line, args);
   if (parsed.help_printed) return kExitSuccess;
   if (verify && !parsed.model) throw UsageError("MODEL is required");
   if (verify && !parsed.Has("drive")) throw UsageError("--drive CSV is required");
@@ -135,6 +117,31 @@ int RunSimulation(const std::string& command, const std::vector<std::string>& ar
 }
 
 }  // namespace
+
+CommandSpec SimulateSpec(bool verify) {
+  CommandSpec spec{verify ? "verify" : "simulate",
+                   verify ? "MODEL --drive CSV [options]" : "[MODEL] [options]",
+                   verify ? "rfekit verify examples/onshore.toml --drive out/optimize/drive.csv"
+                          : "rfekit simulate examples/onshore.toml --boom full --variant acceleration",
+                   {}};
+  OptionSet& options = spec.options;
+  if (!verify) {
+    options.Text("boom", "boom model: rigid, modal or full", "modal")
+        .Integer("modes", "modal coordinates m (--boom modal; 0 = rigid)", 3);
+  }
+  options.Text("variant", "drive variant of the crane kind (e.g. torque or acceleration; "
+                          "default: the --drive file's, else the kind's first)", "")
+      .Text("drive", verify ? "drive CSV (required): t and one column per drive channel, in the "
+                              "channels' units (written by rfekit optimize as drive.csv)"
+                            : "drive CSV (t and one column per drive channel); default: the "
+                              "model's initial drive")
+      .Integer("elements", "sdes of the RFE boom (overrides the model's)")
+      .Real("dt", "s", "RK4 step (default: the model's integration.dt)")
+      .Text("integrator", "default (RK4 for reduced, CVODE for full), rk4, dopri5 or cvode", "default")
+      .Text("out", "output folder", "out/" + spec.command)
+      .Flag("quiet", "no summary line on stdout");
+  return spec;
+}
 
 int RunSimulateCommand(const std::vector<std::string>& args) {
   return RunSimulation("simulate", args, false);

@@ -35,9 +35,36 @@ InputError InputError::Syntax(std::string file, int line, int column, std::strin
                     std::move(hint), /*syntax=*/true);
 }
 
-std::string InputError::Format(const std::string& file, int line, int column,
-                               const std::string& key, const std::string& expected,
-                               const std::string& found, const std::string& hint, bool syntax) {
+std::string PrintableText(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xf];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+std::string InputError::Format(const std::string& raw_file, int line, int column,
+                               const std::string& raw_key, const std::string& raw_expected,
+                               const std::string& raw_found, const std::string& raw_hint,
+                               bool syntax) {
+  const std::string file = PrintableText(raw_file), key = PrintableText(raw_key),
+                    expected = PrintableText(raw_expected), found = PrintableText(raw_found),
+                    hint = PrintableText(raw_hint);
   std::string s = file;
   if (line > 0) {
     s += ':' + std::to_string(line);

@@ -58,6 +58,12 @@ class InputError : public std::runtime_error {
   bool syntax_ = false;
 };
 
+// `text` with its control characters written as escapes (\n, \r, \t, \xHH; also DEL), so that
+// a message quoting a user's text (a key "a\nb", a CSV header, a command-line argument) stays one
+// line and cannot drive the terminal. Every InputError part and every cli::UsageError goes
+// through it. Found by the model-file fuzzer (tests/fuzz/regressions/model_file/).
+std::string PrintableText(std::string_view text);
+
 // Reads a whole text file; throws InputError ("FILE: error: cannot open ...") when it cannot.
 std::string ReadInputFile(const std::filesystem::path& path);
 

@@ -49,32 +49,6 @@ constexpr int kMaxElements = 100000;
 
 using Position = toml::source_position;
 
-// Messages are one line (tools/input_error.h): control characters quoted from the file (a key
-// "a\nb", a string value, toml++ describing the character it saw) are written as escapes.
-// Found by the model-file fuzzer (tests/fuzz/regressions/model_file/).
-std::string Printable(std::string text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c < 0x20 || c == 0x7f) {
-      static const char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 0xf];
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
-
 // What a node holds, for "found ...".
 std::string Describe(const toml::node& node) {
   if (const auto* v = node.as_integer()) return std::to_string(v->get()) + " (an integer)";
@@ -103,8 +77,7 @@ class Context {
   [[noreturn]] void Fail(Position p, std::string key, std::string expected, std::string found,
                          std::string hint = {}) const {
     throw InputError(source_, static_cast<int>(p.line), static_cast<int>(p.column),
-                     Printable(std::move(key)), Printable(std::move(expected)),
-                     Printable(std::move(found)), Printable(std::move(hint)));
+                     std::move(key), std::move(expected), std::move(found), std::move(hint));
   }
 
   void Record(const std::string& path, Position p, bool present) {
@@ -431,7 +404,7 @@ toml::table Parse(std::string_view text, const std::string& source) {
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     throw InputError::Syntax(source, static_cast<int>(b.line), static_cast<int>(b.column),
-                             "invalid TOML: " + Printable(std::string(e.description())));
+                             "invalid TOML: " + std::string(e.description()));
   }
 }
 
