@@ -181,12 +181,8 @@ std::vector<SketchShape> AFrameCrane::Sketch(const Trajectory& trajectory, int r
   // The frame from the hinge, gamma from the vessel's vertical (positive astern), its elastic
   // line the cantilever's static shape scaled to the top's deflection.
   const Eigen::Vector2d axis(std::sin(g), std::cos(g)), normal(std::cos(g), -std::sin(g));
-  SketchShape frame{SketchShape::Kind::kStructure, {}};
-  for (int i = 0; i <= 8; ++i) {
-    const double u = i / 8.0;
-    frame.points.push_back(world(params_.frame.hinge + u * L * axis +
-                                 magnify * deflection * u * u * (3.0 - u) / 2.0 * normal));
-  }
+  SketchShape frame = CantileverSketch(params_.frame.hinge, axis, normal, L, magnify * deflection, 8);
+  for (Eigen::Vector2d& p : frame.points) p = world(p);
   const Eigen::Vector2d top = frame.points.back();
   const Eigen::Vector2d load(trajectory.value(row, *xn), trajectory.value(row, *zn));
   const double deck = params_.frame.hinge.y();

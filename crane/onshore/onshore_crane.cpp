@@ -334,13 +334,9 @@ std::vector<SketchShape> OnshoreCrane::Sketch(const Trajectory& trajectory, int 
   const double deflection = w ? trajectory.value(row, *w) : 0.0;
   const double L = params_.boom.Length();
   const Eigen::Vector2d axis(std::cos(f), std::sin(f)), normal(-std::sin(f), std::cos(f));
-  // The boom's elastic line drawn as the clamped cantilever's static shape scaled to the tip's
-  // deflection: w(s) = w_T (s/L)^2 (3 - s/L) / 2.
-  SketchShape boom{SketchShape::Kind::kStructure, {}};
-  for (int i = 0; i <= 12; ++i) {
-    const double u = i / 12.0;
-    boom.points.push_back(u * L * axis + magnify * deflection * u * u * (3.0 - u) / 2.0 * normal);
-  }
+  // The boom's elastic line drawn as the clamped cantilever's static shape.
+  const SketchShape boom =
+      CantileverSketch(Eigen::Vector2d::Zero(), axis, normal, L, magnify * deflection, 12);
   const Eigen::Vector2d tip = boom.points.back();
   const Eigen::Vector2d load(trajectory.value(row, *xn), trajectory.value(row, *yn));
   const Eigen::Vector2d& drum = params_.winch.drum;

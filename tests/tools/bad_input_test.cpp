@@ -20,6 +20,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/files.h"
 #include "tests/support/run_command.h"
 #include "tools/cli/cli.h"
 #include "tools/cli/command_line.h"
@@ -42,10 +43,7 @@ const fs::path kFuzzRegressionDir = fs::path(RFEKIT_SOURCE_DIR) / "tests" / "fuz
 constexpr int kTimeoutSeconds = 60;
 
 fs::path FreshOutDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("rfekit_bad_input_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
+  return rfekit::testing::FreshTempDir("bad_input", name, false);
 }
 
 CommandResult RunWithTimeout(const std::string& args) {

@@ -30,11 +30,7 @@ using rfekit::testing::RunRfekit;
 using rfekit::testing::ReadAll;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("rfekit_checks_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return rfekit::testing::FreshTempDir("checks", name, true);
 }
 
 TEST(Checks, ViolatedConstraintsSayByHowMuchInTheUnit) {

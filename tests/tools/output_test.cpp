@@ -23,11 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rfekit_output_test_" + name + "_" +
-                                                   std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return rfekit::testing::FreshTempDir("output_test", name, true);
 }
 
 using rfekit::testing::ReadAll;

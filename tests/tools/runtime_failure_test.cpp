@@ -37,10 +37,7 @@ using rfekit::testing::RunRfekit;
 const fs::path kDataDir = RFEKIT_TEST_DATA_DIR;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("rfekit_runtime_failure_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
+  return rfekit::testing::FreshTempDir("runtime_failure", name, false);
 }
 
 using rfekit::testing::ReadAll;
