@@ -258,6 +258,41 @@ class FullBoom final : public PlanarBoomBody {
 
   double DeformationScale() const override { return 1e-3; }  // rad, a typical sde rotation
 
+  bool HasNewtonSolver() const override { return true; }
+
+  // The chain's stiff part is its sde springs and dampers, diagonal in joint coordinates
+  // (K = diag(0, c_k), D = diag(0, d_k); a non-diagonal damping would be left to the Krylov
+  // iterations): eliminating z_q = r_q + gamma z_v from (I - gamma J) z = r gives
+  // (H + gamma D + gamma^2 K) z_v = H r_v - gamma K r_q, i.e. with z_v = r_v + w
+  //   (H + diag(a)) w = -gamma (D r_v + K (r_q + gamma r_v)),  a = gamma d + gamma^2 c,
+  // solved by the armature articulated-body recursion (docs/rfe-model.md sec. 11).
+  bool NewtonSetup(double gamma, bool angle_prescribed) override {
+    gamma_ = gamma;
+    armature_[0] = 0.0;
+    for (int k = 1; k <= n_; ++k) {
+      const rfe::SpringDampingElement& sde = model_->Sdes()[static_cast<size_t>(k - 1)];
+      armature_[k] = gamma * sde.damping + gamma * gamma * sde.stiffness;
+    }
+    // H depends on the relative angles q_1..q_n alone (a rotation of the whole chain leaves it),
+    // so theta's value in q_ does not matter here.
+    rfe::ChainArmatureFactorize(*model_, q_, armature_, angle_prescribed, factor_);
+    return true;
+  }
+
+  void NewtonSolve(const double* r_q, const double* r_v, double* z_q, double* z_v) override {
+    const double g = gamma_;
+    w_[0] = 0.0;
+    for (int k = 1; k <= n_; ++k) {
+      const rfe::SpringDampingElement& sde = model_->Sdes()[static_cast<size_t>(k - 1)];
+      w_[k] = -g * (sde.damping * r_v[k] + sde.stiffness * (r_q[k] + g * r_v[k]));
+    }
+    rfe::ChainArmatureSolve(*model_, factor_, w_, w_);
+    for (int k = 0; k <= n_; ++k) {
+      z_v[k] = r_v[k] + w_[k];
+      z_q[k] = r_q[k] + g * z_v[k];
+    }
+  }
+
  private:
   // Gravity in the foot's translating frame: g - a_foot.
   Vector2d Field() const {
@@ -271,6 +306,11 @@ class FullBoom final : public PlanarBoomBody {
   VectorXd no_torque_;                   // empty: no joint torques beyond the sdes'
   Vector2d gravity_;                     // m/s^2, (0, -g)
   std::array<rfe::PointForce, 1> tip_;  // N, the crane's force on the tip
+  // Newton solve (NewtonSetup/NewtonSolve).
+  rfe::ChainArmatureFactor factor_{*model_};
+  VectorXd armature_ = VectorXd::Zero(n_ + 1);  // kg m^2
+  VectorXd w_ = VectorXd::Zero(n_ + 1);
+  double gamma_ = 0.0;  // s
 };
 
 }  // namespace
@@ -338,6 +378,46 @@ std::unique_ptr<PlanarBoomBody> MakePlanarBoomBody(const BoomModel& model, doubl
     case 6: return std::make_unique<ReducedBoom<6>>(model, gravity);
     default: return std::make_unique<ReducedBoom<Eigen::Dynamic>>(model, gravity);
   }
+}
+
+BoomNewtonPreconditioner::BoomNewtonPreconditioner(int coordinates, int deformation,
+                                                   bool angle_free)
+    : nq_(coordinates),
+      n_def_(deformation),
+      angle_free_(angle_free),
+      r_q_(VectorXd::Zero(1 + deformation)),
+      r_v_(VectorXd::Zero(1 + deformation)),
+      z_q_(VectorXd::Zero(1 + deformation)),
+      z_v_(VectorXd::Zero(1 + deformation)) {
+  if (nq_ != 4 + n_def_) {
+    throw std::logic_error("BoomNewtonPreconditioner: " + std::to_string(nq_) +
+                           " coordinates for a boom with " + std::to_string(n_def_) +
+                           " deformation coordinates; expected 4 + that");
+  }
+}
+
+bool BoomNewtonPreconditioner::Setup(PlanarBoomBody& boom, double gamma) {
+  gamma_ = gamma;
+  return boom.NewtonSetup(gamma, !angle_free_);
+}
+
+void BoomNewtonPreconditioner::Solve(PlanarBoomBody& boom, Eigen::Ref<const VectorXd> r,
+                                     Eigen::Ref<VectorXd> z) {
+  const int nq = nq_;
+  // Every coordinate by its kinematic rows; the boom's then overwritten by its block.
+  z.tail(nq) = r.tail(nq);
+  z.head(nq) = r.head(nq) + gamma_ * r.tail(nq);
+  r_q_[0] = r[0];
+  r_v_[0] = r[nq];
+  r_q_.tail(n_def_) = r.segment(4, n_def_);
+  r_v_.tail(n_def_) = r.segment(nq + 4, n_def_);
+  boom.NewtonSolve(r_q_.data(), r_v_.data(), z_q_.data(), z_v_.data());
+  if (angle_free_) {
+    z[0] = z_q_[0];
+    z[nq] = z_v_[0];
+  }
+  z.segment(4, n_def_) = z_q_.tail(n_def_);
+  z.segment(nq + 4, n_def_) = z_v_.tail(n_def_);
 }
 
 }  // namespace rfekit::crane

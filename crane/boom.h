@@ -116,6 +116,22 @@ class PlanarBoomBody {
   // tests: 1e-3 rad (sde rotations), 1 (modal coordinates, sqrt(kg) m).
   virtual double DeformationScale() const = 0;
 
+  // Implicit integration (docs/rfe-model.md sec. 11): the boom's block of the Newton matrix
+  // I - gamma df/dx of x = [q; q'], q = [theta, deformation], with df/dx taken as the boom's
+  // inertia against its own joint stiffness and damping, [0 I; -H^-1 K, -H^-1 D]. Provided by the
+  // full form (an O(n) articulated-body solve); the reduced forms have none (CVODE's dense
+  // solver is cheap for them).
+  virtual bool HasNewtonSolver() const { return false; }
+  // After SetState (rates ignored): prepares NewtonSolve for gamma (s). angle_prescribed: theta
+  // is not free (the A-frame's cylinders): its rows are the kinematic identity and the
+  // deformation block is solved with theta held. Returns false when not provided. Allocates
+  // nothing.
+  virtual bool NewtonSetup(double /*gamma*/, bool /*angle_prescribed*/) { return false; }
+  // z = P^-1 r for the boom's block: r_q, r_v, z_q, z_v of 1 + DeformationCount() entries each
+  // ([theta, deformation] and their rates). Allocates nothing.
+  virtual void NewtonSolve(const double* /*r_q*/, const double* /*r_v*/, double* /*z_q*/,
+                           double* /*z_v*/) {}
+
  protected:
   explicit PlanarBoomBody(int deformation_count) : deformation_count_(deformation_count) {}
   Eigen::Vector2d tip_position_ = Eigen::Vector2d::Zero();
@@ -129,5 +145,27 @@ class PlanarBoomBody {
 
 // A body of `model`'s form under gravity g (m/s^2, along -y). `model` must outlive it.
 std::unique_ptr<PlanarBoomBody> MakePlanarBoomBody(const BoomModel& model, double gravity);
+
+// The preconditioner of a crane System (rfe::OdeSystem::PreconditionerSetup/Solve) whose state
+// is x = [q; q'] with q = [boom angle, three other coordinates, boom deformation] (the onshore
+// crane: phi, alpha, x_N, y_N; the A-frame: gamma, alpha, x_N, z_N): the boom's block by its
+// NewtonSolve, every other coordinate by the kinematic rows alone (z_v = r_v,
+// z_q = r_q + gamma z_v). The ropes, the drum and the load couple to the boom through its tip, a
+// low-rank correction that the Krylov iterations supply. angle_free: the boom angle is the
+// boom's theta (onshore); else it is prescribed (A-frame) and joins the other coordinates.
+class BoomNewtonPreconditioner {
+ public:
+  BoomNewtonPreconditioner(int coordinates, int deformation, bool angle_free);
+  // After boom.SetState at the state CVODE gives; false when the boom has no Newton solver.
+  bool Setup(PlanarBoomBody& boom, double gamma);
+  void Solve(PlanarBoomBody& boom, Eigen::Ref<const Eigen::VectorXd> r,
+             Eigen::Ref<Eigen::VectorXd> z);
+
+ private:
+  int nq_, n_def_;
+  bool angle_free_;
+  double gamma_ = 0.0;
+  Eigen::VectorXd r_q_, r_v_, z_q_, z_v_;  // the boom's block, 1 + n_def_ each
+};
 
 }  // namespace rfekit::crane

@@ -36,6 +36,15 @@ const char* ToString(IntegratorKind kind) {
   return "?";
 }
 
+const char* ToString(CvodeSolverKind kind) {
+  switch (kind) {
+    case CvodeSolverKind::kDefault: return "default";
+    case CvodeSolverKind::kDense: return "dense";
+    case CvodeSolverKind::kKrylov: return "krylov";
+  }
+  return "?";
+}
+
 bool SimulationOptions::IsValid(std::string* error) const {
   std::string e;
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
@@ -271,9 +280,14 @@ void Simulator::Run(std::span<const optim::DriveFunction> drives, const Simulati
     o.rtol = options.rtol;
     o.atol = options.atol;
     o.max_step = options.max_step;
+    const bool krylov =
+        options.cvode_solver == CvodeSolverKind::kKrylov ||
+        (options.cvode_solver == CvodeSolverKind::kDefault && system_->HasPreconditioner());
+    o.linear_solver = krylov ? rfe::CvodeLinearSolver::kKrylov : rfe::CvodeLinearSolver::kDense;
     auto* cvode = static_cast<rfe::CvodeIntegrator*>(cvode_.get());
     if (cvode == nullptr || cvode->Options().rtol != o.rtol || cvode->Options().atol != o.atol ||
-        cvode->Options().max_step != o.max_step) {
+        cvode->Options().max_step != o.max_step ||
+        cvode->Options().linear_solver != o.linear_solver) {
       cvode_ = std::make_unique<rfe::CvodeIntegrator>(o);
     }
     integrator = cvode_.get();

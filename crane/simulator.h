@@ -36,6 +36,14 @@ enum class IntegratorKind {
 };
 const char* ToString(IntegratorKind kind);  // "default", "rk4", "dormand_prince", "cvode"
 
+// CVODE's linear solver for the Newton iterations (rfe/cvode_integrator.h).
+enum class CvodeSolverKind {
+  kDefault,  // kKrylov when the system has a preconditioner (the full boom), else kDense
+  kDense,    // dense difference-quotient Jacobian and LU: the reference, O(n^3) per setup
+  kKrylov,   // GMRES with the system's O(n) preconditioner (docs/rfe-model.md sec. 11)
+};
+const char* ToString(CvodeSolverKind kind);  // "default", "dense", "krylov"
+
 struct SimulationOptions {
   IntegratorKind integrator = IntegratorKind::kDefault;
   double dt = 0.0;         // s, RK4 step; 0 = the model's DefaultStep()
@@ -44,6 +52,7 @@ struct SimulationOptions {
   // s, adaptive integrators: largest step, so that running maxima and the rope and contact
   // events are sampled finely enough; 0 = unbounded.
   double max_step = 2e-3;
+  CvodeSolverKind cvode_solver = CvodeSolverKind::kDefault;  // integrator kCvode only
   double t_end = std::numeric_limits<double>::quiet_NaN();  // s; NaN = the criteria's t_end
   double output_dt = 0.0;  // s, trajectory row interval (with a sink); 0 = the model's
   // Cancellation (e.g. Ctrl-C in the Python API): read after every accepted step; once it reads

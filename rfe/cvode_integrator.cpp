@@ -4,6 +4,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
@@ -42,6 +43,14 @@ bool CvodeOptions::IsValid(std::string* error) const {
   } else if (max_convergence_failures < 1) {
     out << "CvodeOptions::max_convergence_failures = " << max_convergence_failures
         << "; expected >= 1";
+  } else if (krylov_dimension < 1 || krylov_dimension > 500) {
+    out << "CvodeOptions::krylov_dimension = " << krylov_dimension << "; expected in [1, 500]";
+  } else if (preconditioner_setup_frequency < 1) {
+    out << "CvodeOptions::preconditioner_setup_frequency = " << preconditioner_setup_frequency
+        << "; expected >= 1";
+  } else if (!(linear_tolerance_factor > 0.0) || !std::isfinite(linear_tolerance_factor)) {
+    out << "CvodeOptions::linear_tolerance_factor = " << linear_tolerance_factor
+        << "; expected finite > 0";
   } else {
     return true;
   }
@@ -163,11 +172,13 @@ struct CvodeIntegrator::Impl {
   SUNLinearSolver solver = nullptr;
   void* cvode = nullptr;
   int n = 0;
+  bool preconditioned = false;  // the Krylov solver calls the system's preconditioner
 
   // Bound during Integrate().
   OdeSystem* system = nullptr;
   std::int64_t rhs_calls = 0;
   std::int64_t jacobian_calls = 0;
+  std::int64_t preconditioner_setups = 0;
   std::int64_t rhs_failures = 0;  // recoverable failures reported to CVODE
   std::string last_error;         // CVODE's message from the error handler
 
@@ -214,6 +225,26 @@ struct CvodeIntegrator::Impl {
     Eigen::Map<Eigen::MatrixXd> j(SUNDenseMatrix_Data(jac), self->n, self->n);
     if (!self->system->Jacobian(t, x, j)) return 1;
     return j.allFinite() ? 0 : 1;
+  }
+  // CVLsPrecSetupFn: P ~ I - gamma J at (t, y) by the system; always recomputed (*jcur = true:
+  // the systems this serves set P up in about one right-hand side, so "reuse" saves nothing).
+  static int PrecSetup(realtype t, N_Vector y_in, N_Vector /*fy*/, booleantype /*jok*/,
+                       booleantype* jcur, realtype gamma, void* user_data) {
+    auto* self = static_cast<Impl*>(user_data);
+    ++self->preconditioner_setups;
+    *jcur = SUNTRUE;
+    Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y_in), self->n);
+    return self->system->PreconditionerSetup(t, x, gamma) ? 0 : 1;  // 1: recoverable
+  }
+  // CVLsPrecSolveFn: z = P^-1 r (left preconditioning: lr = 1 always).
+  static int PrecSolve(realtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r_in,
+                       N_Vector z_out, realtype /*gamma*/, realtype /*delta*/, int /*lr*/,
+                       void* user_data) {
+    auto* self = static_cast<Impl*>(user_data);
+    Eigen::Map<const Eigen::VectorXd> r(N_VGetArrayPointer(r_in), self->n);
+    Eigen::Map<Eigen::VectorXd> z(N_VGetArrayPointer(z_out), self->n);
+    if (!self->system->PreconditionerSolve(r, z)) return 1;
+    return z.allFinite() ? 0 : 1;
   }
   static void ErrorHandler(int /*code*/, const char* module, const char* function, char* msg,
                            void* user_data) {
@@ -286,7 +317,8 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
                                 std::to_string(options_.atol_vector.size()) +
                                 " but the state has size " + std::to_string(n));
   }
-  if (options_.jacobian == CvodeJacobian::kSystem && !system.HasJacobian()) {
+  const bool krylov = options_.linear_solver == CvodeLinearSolver::kKrylov;
+  if (!krylov && options_.jacobian == CvodeJacobian::kSystem && !system.HasJacobian()) {
     throw std::invalid_argument(
         "CvodeIntegrator::Integrate: CvodeOptions::jacobian = kSystem but the system does not "
         "provide a Jacobian (HasJacobian() is false); use kDifferenceQuotient");
@@ -295,10 +327,15 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
   m.system = &system;
   m.rhs_calls = 0;
   m.jacobian_calls = 0;
+  m.preconditioner_setups = 0;
   m.rhs_failures = 0;
   m.last_error.clear();
 
-  if (m.cvode == nullptr || m.n != n) {  // (re)build everything for this state size
+  // The preconditioner is the system's: a different system of the same size needs new
+  // callbacks (or none).
+  const bool preconditioned = krylov && system.HasPreconditioner();
+  if (m.cvode == nullptr || m.n != n || m.preconditioned != preconditioned) {
+    // (re)build everything for this state size
     m.FreeSolver();
     m.n = n;
     m.y = N_VNew_Serial(n, m.context);
@@ -320,14 +357,29 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
     } else {
       Check(CVodeSStolerances(m.cvode, options_.rtol, options_.atol), "CVodeSStolerances");
     }
-    m.matrix = SUNDenseMatrix(n, n, m.context);
-    m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
-    if (m.matrix == nullptr || m.solver == nullptr) {
-      throw std::runtime_error("CvodeIntegrator: SUNDenseMatrix/SUNLinSol_Dense failed");
-    }
-    Check(CVodeSetLinearSolver(m.cvode, m.solver, m.matrix), "CVodeSetLinearSolver");
-    if (options_.jacobian == CvodeJacobian::kSystem) {
-      Check(CVodeSetJacFn(m.cvode, &Impl::Jac), "CVodeSetJacFn");
+    m.preconditioned = preconditioned;
+    if (krylov) {
+      m.solver = SUNLinSol_SPGMR(m.y, preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE,
+                                 options_.krylov_dimension, m.context);
+      if (m.solver == nullptr) throw std::runtime_error("CvodeIntegrator: SUNLinSol_SPGMR failed");
+      Check(CVodeSetLinearSolver(m.cvode, m.solver, nullptr), "CVodeSetLinearSolver");
+      if (preconditioned) {
+        Check(CVodeSetPreconditioner(m.cvode, &Impl::PrecSetup, &Impl::PrecSolve),
+              "CVodeSetPreconditioner");
+      }
+      Check(CVodeSetEpsLin(m.cvode, options_.linear_tolerance_factor), "CVodeSetEpsLin");
+      Check(CVodeSetLSetupFrequency(m.cvode, options_.preconditioner_setup_frequency),
+            "CVodeSetLSetupFrequency");
+    } else {
+      m.matrix = SUNDenseMatrix(n, n, m.context);
+      m.solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+      if (m.matrix == nullptr || m.solver == nullptr) {
+        throw std::runtime_error("CvodeIntegrator: SUNDenseMatrix/SUNLinSol_Dense failed");
+      }
+      Check(CVodeSetLinearSolver(m.cvode, m.solver, m.matrix), "CVodeSetLinearSolver");
+      if (options_.jacobian == CvodeJacobian::kSystem) {
+        Check(CVodeSetJacFn(m.cvode, &Impl::Jac), "CVodeSetJacFn");
+      }
     }
     Check(CVodeSetMaxOrd(m.cvode, options_.max_order), "CVodeSetMaxOrd");
     Check(CVodeSetMaxNonlinIters(m.cvode, options_.max_nonlinear_iterations),
@@ -359,14 +411,20 @@ IntegrationSummary CvodeIntegrator::Integrate(OdeSystem& system, double t0, doub
   summary.t_final = t0;
   auto y = m.Vec(m.y);
   auto finish = [&](IntegrationTermination termination, const std::string& message) {
-    long int nst = 0, netf = 0, ncfn = 0, nje = 0;
+    long int nst = 0, netf = 0, ncfn = 0, nje = 0, nli = 0;
     CVodeGetNumSteps(m.cvode, &nst);
     CVodeGetNumErrTestFails(m.cvode, &netf);
     CVodeGetNumNonlinSolvConvFails(m.cvode, &ncfn);
-    CVodeGetNumJacEvals(m.cvode, &nje);
     summary.rejected_steps = netf + ncfn;
     summary.rhs_evaluations = m.rhs_calls;
-    summary.jacobian_evaluations = nje;
+    if (krylov) {
+      CVodeGetNumLinIters(m.cvode, &nli);
+      summary.jacobian_evaluations = m.preconditioner_setups;
+      summary.linear_iterations = nli;
+    } else {
+      CVodeGetNumJacEvals(m.cvode, &nje);
+      summary.jacobian_evaluations = nje;
+    }
     summary.termination = termination;
     summary.message = message;
     m.system = nullptr;

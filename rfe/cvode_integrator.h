@@ -3,6 +3,12 @@
 // 363-396) with variable-order variable-step BDF (orders 1..5), Newton iteration and the dense
 // direct linear solver (SUNDenseMatrix + SUNLinSol_Dense). The Jacobian is CVODE's difference-
 // quotient approximation by default, or OdeSystem::Jacobian() (CvodeOptions::jacobian = kSystem).
+// Or (CvodeOptions::linear_solver = kKrylov) matrix-free Newton-Krylov: GMRES (SUNLinSol_SPGMR)
+// with CVODE's difference-quotient Jacobian-vector products (one right-hand side per iteration)
+// and the system's preconditioner (OdeSystem::PreconditionerSetup/Solve, left preconditioning;
+// none when the system has none). With an O(n) preconditioner that captures the stiff part of
+// the Newton matrix (the full RFE chain's, docs/rfe-model.md sec. 11) a step costs O(n), where
+// the dense solver's DQ Jacobian and LU cost O(n^2) and O(n^3).
 //
 // Observer protocol: CVODE runs in CV_ONE_STEP mode with CVodeSetStopTime(t_end), so the observer
 // is called after EVERY internal step (as for the explicit integrators) and the last step ends
@@ -30,6 +36,11 @@ enum class CvodeJacobian {
   kSystem,              // OdeSystem::Jacobian(); Integrate() throws if !system.HasJacobian()
 };
 
+enum class CvodeLinearSolver {
+  kDense,   // SUNLinSol_Dense on a dense Jacobian (the reference)
+  kKrylov,  // SUNLinSol_SPGMR, matrix-free, with OdeSystem's preconditioner when it has one
+};
+
 struct CvodeOptions {
   double rtol = 1e-6;           // relative tolerance; > 0
   double atol = 1e-9;           // absolute tolerance (state units); > 0
@@ -42,7 +53,15 @@ struct CvodeOptions {
   int max_nonlinear_iterations = 3;    // Newton iterations per step (CVODE default 3); >= 1
   int max_error_test_failures = 7;     // per step (CVODE default 7); >= 1
   int max_convergence_failures = 10;   // per step (CVODE default 10); >= 1
-  CvodeJacobian jacobian = CvodeJacobian::kDifferenceQuotient;
+  CvodeJacobian jacobian = CvodeJacobian::kDifferenceQuotient;  // kDense only
+  CvodeLinearSolver linear_solver = CvodeLinearSolver::kDense;
+  int krylov_dimension = 10;  // kKrylov: largest Krylov subspace (GMRES iterations), in [1, 500]
+  // kKrylov: CVODE calls the preconditioner setup at least every this many steps (CVODE's
+  // msbp, default 20; also on a gamma change > 30 % or a convergence failure); >= 1. 1 keeps P
+  // current with the state, which pays when the setup costs about one right-hand side.
+  int preconditioner_setup_frequency = 1;
+  // kKrylov: the linear solves' tolerance factor (CVodeSetEpsLin, CVODE default 0.05); > 0.
+  double linear_tolerance_factor = 0.05;
   // BDF stability limit detection (CVodeSetStabLimDet): lowers the order when BDF 3-5 would be
   // unstable for lightly damped oscillatory modes (eigenvalues near the imaginary axis).
   bool stability_limit_detection = false;

@@ -11,6 +11,17 @@ bool OdeSystem::Jacobian(double /*t*/, Eigen::Ref<const Eigen::VectorXd> /*x*/,
   return false;
 }
 
+bool OdeSystem::PreconditionerSetup(double /*t*/, Eigen::Ref<const Eigen::VectorXd> /*x*/,
+                                    double /*gamma*/) {
+  return true;
+}
+
+bool OdeSystem::PreconditionerSolve(Eigen::Ref<const Eigen::VectorXd> r,
+                                    Eigen::Ref<Eigen::VectorXd> z) {
+  z = r;
+  return true;
+}
+
 std::string MechanicalSystem::CoordinateName(int i) const { return "q[" + std::to_string(i) + "]"; }
 
 SecondOrderOde::SecondOrderOde(MechanicalSystem& system) : system_(system), n_(system.Dof()) {

@@ -45,6 +45,19 @@ class OdeSystem {
   virtual bool HasJacobian() const { return false; }
   virtual bool Jacobian(double t, Eigen::Ref<const Eigen::VectorXd> x,
                         Eigen::Ref<Eigen::MatrixXd> jacobian);
+
+  // Optional preconditioner P ~ I - gamma df/dx (the Newton matrix of an implicit step), used by
+  // the implicit integrator's Krylov linear solver (CvodeOptions::linear_solver = kKrylov; the
+  // Krylov iterations make up whatever P leaves out, e.g. couplings it ignores). Default: none
+  // (HasPreconditioner() false; the Krylov solver then runs unpreconditioned).
+  virtual bool HasPreconditioner() const { return false; }
+  // Prepares P at (t, x) for gamma (s). Returns false on a recoverable failure (the integrator
+  // shrinks the step). Must not allocate.
+  virtual bool PreconditionerSetup(double t, Eigen::Ref<const Eigen::VectorXd> x, double gamma);
+  // z = P^-1 r with the P of the last PreconditionerSetup (z does not alias r). Returns false on a
+  // recoverable failure. Must not allocate. Default: z = r.
+  virtual bool PreconditionerSolve(Eigen::Ref<const Eigen::VectorXd> r,
+                                   Eigen::Ref<Eigen::VectorXd> z);
 };
 
 // Second-order mechanical system q'' = a(t, q, q') with n = Dof() generalised coordinates.

@@ -55,7 +55,9 @@ struct IntegrationSummary {
   std::int64_t steps = 0;            // accepted steps
   std::int64_t rejected_steps = 0;   // steps rejected by error control or RHS failure
   std::int64_t rhs_evaluations = 0;  // calls of OdeSystem::Derivative (CVODE: incl. DQ Jacobian)
-  std::int64_t jacobian_evaluations = 0;  // CVODE only: Jacobian evaluations (DQ or analytic)
+  std::int64_t jacobian_evaluations = 0;  // CVODE only: Jacobian evaluations (DQ or analytic),
+                                          // or preconditioner setups (Krylov linear solver)
+  std::int64_t linear_iterations = 0;     // CVODE Krylov linear solver only: its iterations
   double last_step_size = 0.0;            // s, size of the last accepted step
 
   // Divergence diagnostics (kNonFiniteState, kStepSizeTooSmall, kRhsFailure, kSolverFailure where

@@ -433,3 +433,91 @@ double ChainPotentialEnergy(const RfeModel& model, PlanarChainWorkspace& ws,
 }
 
 }  // namespace rfekit::rfe
+
+namespace rfekit::rfe {
+
+ChainArmatureFactor::ChainArmatureFactor(const RfeModel& model)
+    : bodies(model.ElementCount() + 1),
+      cos_q(bodies),
+      sin_q(bodies),
+      inertia_a(bodies),
+      u_vec(bodies),
+      d_inv(bodies),
+      bias(bodies),
+      u_scalar(bodies) {}
+
+namespace {
+
+// Motion transform from body i's parent frame to body i's (ChainForwardDynamics' X_i), as a
+// 3 x 3 matrix on [omega, v_x, v_y].
+Eigen::Matrix3d MotionTransform(double c, double s, double parent_length) {
+  Eigen::Matrix3d x;
+  x << 1.0, 0.0, 0.0, s * parent_length, c, s, c * parent_length, -s, c;
+  return x;
+}
+
+}  // namespace
+
+void ChainArmatureFactorize(const RfeModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& armature, bool lock_joint0,
+                            ChainArmatureFactor& f) {
+  const int nb = f.bodies;
+  CheckSize("q", q.size(), nb);
+  CheckSize("armature", armature.size(), nb);
+  const std::vector<RigidElement>& rfes = model.Rfes();
+  f.lock_joint0 = lock_joint0;
+  for (int i = 0; i < nb; ++i) {
+    f.cos_q[i] = std::cos(q[i]);
+    f.sin_q[i] = std::sin(q[i]);
+    // Rigid-body inertia about the joint, centroid at (a, 0) (as in ChainForwardDynamics).
+    const RigidElement& r = rfes[i];
+    const double m = r.mass;
+    const double ma = m * r.centroid;
+    const double io = r.inertia + ma * r.centroid;
+    f.inertia_a[i] << io, 0.0, ma, 0.0, m, 0.0, ma, 0.0, m;
+  }
+  // Tip to foot: I^A_parent += X^T (I^A - U U^T / D) X. With an armature, I^a S = U (1 - U_0 / D)
+  // is not zero, so the whole 3 x 3 is carried (not only the lower block as in the dynamics).
+  for (int i = nb - 1; i >= 0; --i) {
+    const Eigen::Matrix3d& ia = f.inertia_a[i];
+    f.u_vec[i] = ia.col(0);
+    const double d = ia(0, 0) + armature[i];
+    f.d_inv[i] = 1.0 / d;
+    if (i == 0) break;
+    const Eigen::Matrix3d ia_art = ia - (f.d_inv[i] * f.u_vec[i]) * f.u_vec[i].transpose();
+    const Eigen::Matrix3d x = MotionTransform(f.cos_q[i], f.sin_q[i], rfes[i - 1].length);
+    f.inertia_a[i - 1].noalias() += x.transpose() * ia_art * x;
+  }
+}
+
+void ChainArmatureSolve(const RfeModel& model, ChainArmatureFactor& f,
+                        const Eigen::Ref<const Eigen::VectorXd>& r, Eigen::Ref<Eigen::VectorXd> y) {
+  const int nb = f.bodies;
+  CheckSize("r", r.size(), nb);
+  CheckSize("y", y.size(), nb);
+  const std::vector<RigidElement>& rfes = model.Rfes();
+  for (int i = 0; i < nb; ++i) f.bias[i].setZero();
+  // Tip to foot: u_i = r_i - S^T p_i, p_parent += X^T (p_i + U_i u_i / D_i) (no velocity terms).
+  for (int i = nb - 1; i >= 0; --i) {
+    const double u = r[i] - f.bias[i][0];
+    f.u_scalar[i] = u;
+    if (i == 0) break;
+    const Eigen::Vector3d pa = f.bias[i] + (u * f.d_inv[i]) * f.u_vec[i];
+    const Eigen::Matrix3d x = MotionTransform(f.cos_q[i], f.sin_q[i], rfes[i - 1].length);
+    f.bias[i - 1].noalias() += x.transpose() * pa;
+  }
+  // Foot to tip: a'_i = X_i a_parent, y_i = (u_i - U_i . a'_i) / D_i, a_i = a'_i + S y_i; the
+  // foot at rest (no gravity: the matrix alone).
+  Eigen::Vector3d ap = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nb; ++i) {
+    const double lp = i == 0 ? 0.0 : rfes[i - 1].length;
+    Eigen::Vector3d ai = MotionTransform(f.cos_q[i], f.sin_q[i], lp) * ap;
+    const double yi =
+        (i == 0 && f.lock_joint0) ? 0.0 : (f.u_scalar[i] - f.u_vec[i].dot(ai)) * f.d_inv[i];
+    y[i] = yi;
+    ai[0] += yi;
+    ap = ai;
+  }
+}
+
+}  // namespace rfekit::rfe

@@ -152,3 +152,41 @@ double ChainPotentialEnergy(const RfeModel& model, PlanarChainWorkspace& ws,
                             const Eigen::Vector2d& gravity);
 
 }  // namespace rfekit::rfe
+
+namespace rfekit::rfe {
+
+// The articulated-body factorisation of the joint-space matrix H(q) + diag(armature) (n + 1
+// square, kg m^2): the joint-space mass matrix of ChainMassMatrix with an "armature" a_i added to
+// joint i, the matrix of the implicit integrator's reduced Newton system
+// (H + gamma D + gamma^2 K) y = r with a = gamma d + gamma^2 c (docs/rfe-model.md sec. 11).
+// Featherstone's articulated-body recursion (Rigid Body Dynamics Algorithms, 2008, sec. 7.3, the
+// joint's D_i = S^T I^A_i S + a_i) at zero velocity, without bias forces and gravity, solves it
+// exactly in O(n): ChainArmatureFactorize runs the inertia pass (tip to foot) once per q and a,
+// ChainArmatureSolve the bias and acceleration passes per right-hand side. Sized once from the
+// model; nothing allocates afterwards.
+struct ChainArmatureFactor {
+  explicit ChainArmatureFactor(const RfeModel& model);
+  int bodies = 0;             // n + 1
+  bool lock_joint0 = false;   // joint 0 held (y_0 = 0): solves the deformation block alone
+  std::vector<double> cos_q, sin_q;           // of the joint angles q_i
+  std::vector<Eigen::Matrix3d> inertia_a;     // articulated inertias I^A_i (body frames)
+  std::vector<Eigen::Vector3d> u_vec;         // U_i = I^A_i S
+  std::vector<double> d_inv;                  // 1 / (U_i[0] + a_i)
+  std::vector<Eigen::Vector3d> bias;          // solve scratch: articulated bias forces
+  std::vector<double> u_scalar;               // solve scratch
+};
+
+// Factorises H(q) + diag(armature) (armature: kg m^2, n + 1 entries, >= 0). lock_joint0: joint 0
+// is held, so that ChainArmatureSolve solves the lower-right n x n block (the chain with its
+// angle prescribed: the A-frame) and returns y_0 = 0; armature[0] and r[0] are then unused.
+// Allocates nothing.
+void ChainArmatureFactorize(const RfeModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& armature, bool lock_joint0,
+                            ChainArmatureFactor& factor);
+
+// y = (H(q) + diag(armature))^-1 r (r: N m, y: rad/s^2, n + 1 each) with the factor of the last
+// ChainArmatureFactorize. y may alias r. Allocates nothing.
+void ChainArmatureSolve(const RfeModel& model, ChainArmatureFactor& factor,
+                        const Eigen::Ref<const Eigen::VectorXd>& r, Eigen::Ref<Eigen::VectorXd> y);
+
+}  // namespace rfekit::rfe

@@ -24,7 +24,8 @@ class AFrameSystem final : public System {
         p_(model.parts()),
         boom_(MakePlanarBoomBody(model.Boom(), model.parts().g)),
         nq_(model.CoordinateCount()),
-        n_def_(model.Boom().DeformationCount()) {}
+        n_def_(model.Boom().DeformationCount()),
+        newton_(nq_, n_def_, false) {}
 
   int StateSize() const override { return 2 * nq_; }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -80,6 +81,18 @@ class AFrameSystem final : public System {
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
     Evaluate(t, x, nullptr, nullptr, values.data());
+  }
+  // The full boom's O(n) Newton block for CVODE's Krylov solver (crane/boom.h), the frame angle
+  // held (prescribed by the cylinders). The block depends on the relative sde angles alone, so
+  // the frame angle passed here needs no vessel motion.
+  bool HasPreconditioner() const override { return boom_->HasNewtonSolver(); }
+  bool PreconditionerSetup(double /*t*/, Eigen::Ref<const VectorXd> x, double gamma) override {
+    boom_->SetState(x[0], 0.0, x.data() + 4, x.data() + nq_ + 4);
+    return newton_.Setup(*boom_, gamma);
+  }
+  bool PreconditionerSolve(Eigen::Ref<const VectorXd> r, Eigen::Ref<VectorXd> z) override {
+    newton_.Solve(*boom_, r, z);
+    return true;
   }
 
  private:
@@ -179,6 +192,7 @@ class AFrameSystem final : public System {
   const AFrameModel::Parts& p_;
   std::unique_ptr<PlanarBoomBody> boom_;
   int nq_, n_def_;
+  BoomNewtonPreconditioner newton_;
   std::span<const optim::DriveFunction> drives_;
   mutable int cursor_[4] = {0, 0, 0, 0};  // interval search hints of the drive functions
   double vessel_time_ = std::numeric_limits<double>::quiet_NaN();  // of the cached kinematics

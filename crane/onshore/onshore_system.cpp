@@ -21,7 +21,8 @@ class OnshoreSystem final : public System {
       : model_(&model),
         p_(model.parts()),
         boom_(MakePlanarBoomBody(model.Boom(), model.parts().g)),
-        nq_(model.CoordinateCount()) {}
+        nq_(model.CoordinateCount()),
+        newton_(nq_, model.Boom().DeformationCount(), true) {}
 
   int StateSize() const override { return 2 * nq_; }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -41,6 +42,16 @@ class OnshoreSystem final : public System {
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
     Evaluate(t, x, nullptr, nullptr, values.data());
+  }
+  // The full boom's O(n) Newton block for CVODE's Krylov solver (crane/boom.h).
+  bool HasPreconditioner() const override { return boom_->HasNewtonSolver(); }
+  bool PreconditionerSetup(double /*t*/, Eigen::Ref<const VectorXd> x, double gamma) override {
+    boom_->SetState(x[0], x[nq_], x.data() + 4, x.data() + nq_ + 4);
+    return newton_.Setup(*boom_, gamma);
+  }
+  bool PreconditionerSolve(Eigen::Ref<const VectorXd> r, Eigen::Ref<VectorXd> z) override {
+    newton_.Solve(*boom_, r, z);
+    return true;
   }
 
  private:
@@ -133,6 +144,7 @@ class OnshoreSystem final : public System {
   const OnshoreModel::Parts& p_;
   std::unique_ptr<PlanarBoomBody> boom_;
   int nq_;
+  BoomNewtonPreconditioner newton_;
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;  // interval search hint of the drive function
 };

@@ -315,6 +315,52 @@ TEST(PlanarChain, FreeUndampedChainConservesEnergyInLargeRotations) {
   EXPECT_LT(max_drift, 1e-7 * scale);
 }
 
+// The armature solve (H(q) + diag(a)) y = r of the implicit integrator's Newton system against a
+// dense LU solve of ChainMassMatrix + diag(a): two independent routes (the O(n) articulated-body
+// recursion, the O(n^2) composite-rigid-body matrix). kRoundOff relative to |y|: H's condition
+// at n = 30 is ~1e6, the armatures of a Newton matrix add to the diagonal and only improve it.
+TEST(PlanarChain, ArmatureSolveEqualsDenseMassMatrixPlusDiagonal) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const int n : {1, 5, 30}) {
+    const RfeModel model = RfeModel::Build(Boom(n, true));
+    PlanarChainWorkspace ws(model);
+    ChainArmatureFactor factor(model);
+    const int nb = ws.bodies;
+    for (int trial = 0; trial < 4; ++trial) {
+      const State s = RandomState(nb, rng);
+      // Armatures from 0 (the pinned foot: no sde) to well above the rfes' inertias, as
+      // gamma d + gamma^2 c spans over the step sizes.
+      Eigen::VectorXd a(nb);
+      for (int i = 0; i < nb; ++i) a[i] = i == 0 ? 0.0 : std::pow(10.0, 6.0 * u(rng) - 1.0);
+      const Eigen::VectorXd r = Eigen::VectorXd::Random(nb) * 1e3;
+      Eigen::MatrixXd h(nb, nb);
+      ChainMassMatrix(model, ws, s.q, h);
+      h.diagonal() += a;
+      const Eigen::VectorXd want = h.partialPivLu().solve(r);
+      ChainArmatureFactorize(model, s.q, a, false, factor);
+      Eigen::VectorXd y(nb);
+      ChainArmatureSolve(model, factor, r, y);
+      EXPECT_LE((y - want).norm(), kRoundOff * want.norm()) << "n = " << n << ", trial " << trial;
+      // Twice on one factor (the Krylov solver's repeated preconditioner solves), and in place.
+      Eigen::VectorXd r2 = Eigen::VectorXd::Random(nb);
+      const Eigen::VectorXd want2 = h.partialPivLu().solve(r2);
+      ChainArmatureSolve(model, factor, r2, r2);
+      EXPECT_LE((r2 - want2).norm(), kRoundOff * want2.norm()) << "n = " << n;
+
+      // Joint 0 held: the lower-right block alone (the chain with a prescribed angle), y_0 = 0.
+      ChainArmatureFactorize(model, s.q, a, true, factor);
+      ChainArmatureSolve(model, factor, r, y);
+      const int sdes = nb - 1;  // the sections may round the element count up
+      const Eigen::VectorXd want_locked =
+          h.bottomRightCorner(sdes, sdes).partialPivLu().solve(r.tail(sdes));
+      EXPECT_EQ(y[0], 0.0);
+      EXPECT_LE((y.tail(sdes) - want_locked).norm(), kRoundOff * want_locked.norm())
+          << "n = " << n;
+    }
+  }
+}
+
 TEST(PlanarChain, SizesAreChecked) {
   const RfeModel model = RfeModel::Build(Boom(4, false));
   PlanarChainWorkspace ws(model);

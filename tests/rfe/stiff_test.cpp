@@ -17,8 +17,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <string>
 
 #include "rfe/cvode_integrator.h"
 #include "rfe/dynamic_system.h"
@@ -184,6 +186,83 @@ TEST(StiffChain, Rk4IsStableJustBelowItsLimitAndDivergesAbove) {
   rk4.SetStep(1.5 * h_limit);
   summary = rk4.Integrate(chain, 0.0, kEndTime, x);
   EXPECT_EQ(summary.termination, IntegrationTermination::kNonFiniteState);
+}
+
+// The chain with the preconditioner of the Krylov linear solver: P = I - gamma J exactly, by
+// eliminating the displacement block (docs/rfe-model.md sec. 11): (I + gamma C + gamma^2 K) w =
+// -gamma (C r_v + K (r_q + gamma r_v)), z_v = r_v + w, z_q = r_q + gamma z_v, here a dense
+// Cholesky of the 50 x 50 block (the test's own, independent of the RFE chain's recursion).
+class PreconditionedSpringChain final : public OdeSystem {
+ public:
+  int StateSize() const override { return chain_.StateSize(); }
+  bool Derivative(double t, Eigen::Ref<const Eigen::VectorXd> x,
+                  Eigen::Ref<Eigen::VectorXd> xdot) override {
+    return chain_.Derivative(t, x, xdot);
+  }
+  bool HasPreconditioner() const override { return true; }
+  bool PreconditionerSetup(double, Eigen::Ref<const Eigen::VectorXd>, double gamma) override {
+    ++setups;
+    gamma_ = gamma;
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(kMasses, kMasses) +
+                              (gamma * kBeta + gamma * gamma) * chain_.K();
+    llt_.compute(a);
+    return llt_.info() == Eigen::Success;
+  }
+  bool PreconditionerSolve(Eigen::Ref<const Eigen::VectorXd> r,
+                           Eigen::Ref<Eigen::VectorXd> z) override {
+    ++solves;
+    const auto r_q = r.head(kMasses), r_v = r.tail(kMasses);
+    const Eigen::VectorXd w =
+        llt_.solve(-gamma_ * (chain_.K() * (kBeta * r_v + r_q + gamma_ * r_v)));
+    z.tail(kMasses) = r_v + w;
+    z.head(kMasses) = r_q + gamma_ * z.tail(kMasses);
+    return true;
+  }
+  int setups = 0, solves = 0;
+
+ private:
+  SpringChain chain_;
+  double gamma_ = 0.0;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+TEST(StiffChain, CvodeKrylovWithTheExactNewtonPreconditionerMatchesTheClosedForm) {
+  const Modal modal = ChainModes();
+  const Eigen::VectorXd reference = ReferenceState(modal, InitialState(), kEndTime);
+  const double scale = InitialState().cwiseAbs().maxCoeff();
+  PreconditionedSpringChain chain;
+  CvodeOptions options;
+  options.rtol = 1e-8;  // as the dense run above
+  options.atol = 1e-10;
+  options.linear_solver = CvodeLinearSolver::kKrylov;
+  Eigen::VectorXd x = InitialState();
+  const IntegrationSummary summary = CvodeIntegrator(options).Integrate(chain, 0.0, kEndTime, x);
+  ASSERT_EQ(summary.termination, IntegrationTermination::kSuccess) << summary.BriefReport();
+  EXPECT_LT((x - reference).cwiseAbs().maxCoeff() / scale, kRelativeTolerance);
+  // The hooks are used: a setup per step (preconditioner_setup_frequency = 1) and a solve per
+  // GMRES iteration. With P^-1 exact up to the difference-quotient Jacobian-vector product, GMRES
+  // converges in one iteration per Newton iteration (<= 3 per step, CVODE's default bound).
+  EXPECT_GE(chain.setups, summary.steps / 2);
+  EXPECT_EQ(summary.jacobian_evaluations, chain.setups);
+  EXPECT_GT(chain.solves, 0);
+  EXPECT_LE(summary.linear_iterations, 3 * (summary.steps + summary.rejected_steps))
+      << summary.BriefReport();
+}
+
+TEST(StiffChain, CvodeKrylovOptionsAreChecked) {
+  CvodeOptions options;
+  std::string error;
+  options.krylov_dimension = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_EQ(error, "CvodeOptions::krylov_dimension = 0; expected in [1, 500]");
+  options.krylov_dimension = 10;
+  options.preconditioner_setup_frequency = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_EQ(error, "CvodeOptions::preconditioner_setup_frequency = 0; expected >= 1");
+  options.preconditioner_setup_frequency = 1;
+  options.linear_tolerance_factor = -1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_EQ(error, "CvodeOptions::linear_tolerance_factor = -1; expected finite > 0");
 }
 
 }  // namespace

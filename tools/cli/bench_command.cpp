@@ -23,6 +23,10 @@ int RunBenchCommand(const std::vector<std::string>& args) {
             "skip the same-integrator comparison (CVODE for all, the full model with RK4)")
       .Text("sweep", "also time the full model (CVODE) at these element counts, e.g. 10,20,50,100,200,500")
       .Text("plot", "with --sweep: log-log PNG of cost against the element count")
+      .Text("cvode-solver",
+            "CVODE's linear solver for the full model: krylov (the O(n) Newton block, default) "
+            "or dense (the O(n^3) reference)",
+            "krylov")
       .Flag("quiet", "no progress on stderr");
   const auto parsed = ParseCommandLine("bench", "[MODEL] [options]", options, args,
                                        "rfekit bench --json bench.json --sweep 20,50,100");
@@ -32,6 +36,12 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   bench.rhs_loops = parsed.Integer("rhs-loops", 1, 1000);
   bench.same_integrator = !parsed.Flag("no-same-integrator");
   const bool quiet = parsed.Flag("quiet");
+  const std::string solver = parsed.Text("cvode-solver");
+  if (solver != "krylov" && solver != "dense") {
+    throw UsageError("--cvode-solver must be krylov or dense, got '" + solver + "'");
+  }
+  bench.cvode_solver =
+      solver == "dense" ? crane::CvodeSolverKind::kDense : crane::CvodeSolverKind::kDefault;
   std::vector<int> sweep;
   if (parsed.Has("sweep")) {
     std::stringstream list(parsed.Text("sweep"));
@@ -78,6 +88,7 @@ int RunBenchCommand(const std::vector<std::string>& args) {
                   {"rhs_loops", bench.rhs_loops},
                   {"same_integrator", bench.same_integrator},
                   {"variant", bench.variant},
+                  {"cvode_solver", solver},
                   {"elements", file.crane->Boom() != nullptr ? file.crane->Boom()->elements : 0}};
   j["machine"] = io::Provenance()["machine"];
   j["provenance"] = io::Provenance();

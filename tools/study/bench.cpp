@@ -150,6 +150,9 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
   };
   crane::SimulationOptions cvode;
   cvode.integrator = crane::IntegratorKind::kCvode;
+  cvode.cvode_solver = options.cvode_solver;
+  crane::SimulationOptions headline;
+  headline.cvode_solver = options.cvode_solver;
   for (const Case& c : cases) {
     say(std::string("bench: building ") + c.name);
     const auto model = crane.Build(FormOptions(c.form, c.elements, result.variant));
@@ -161,7 +164,7 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
     const double rhs_ns = MedianRhsNanoseconds(*model, drives, options.rhs_loops, 2e-3, &rhs_wall_ns);
     // Headline: the integrator each model needs (kDefault: RK4 for reduced, CVODE for full).
     result.models.push_back(TimeModel(c.name, *model, problem.criteria, drives,
-                                      crane::SimulationOptions(), options.repeat, rhs_ns,
+                                      headline, options.repeat, rhs_ns,
                                       rhs_wall_ns));
     if (!options.same_integrator) continue;
     if (c.form == crane::BoomForm::kFull) {
@@ -218,7 +221,9 @@ std::vector<SweepPoint> RunElementSweep(const crane::CraneDefinition& crane,
     p.dof = model->Dof();
     p.rhs_ns = MedianRhsNanoseconds(*model, drives, options.rhs_loops);
     crane::SimulationResult r;
-    p.run_seconds = MedianRunSeconds(*model, problem.criteria, drives, crane::SimulationOptions(), 1, &r);
+    crane::SimulationOptions simulation;
+    simulation.cvode_solver = options.cvode_solver;
+    p.run_seconds = MedianRunSeconds(*model, problem.criteria, drives, simulation, 1, &r);
     p.steps = r.steps;
     p.rhs_evaluations = r.rhs_evaluations;
     p.ok = r.ok;

@@ -59,6 +59,9 @@ struct BenchOptions {
   // so; `seconds_per_simulated_second` compares the runs). Keeps `rfekit bench` short: the step
   // is ~1e-5 s.
   double full_rk4_horizon = 1.0;
+  // CVODE's linear solver for the full model (kDefault: Krylov with the boom's O(n)
+  // preconditioner; kDense: the dense reference, O(n^3), for before/after comparisons).
+  crane::CvodeSolverKind cvode_solver = crane::CvodeSolverKind::kDefault;
   std::function<void(const std::string&)> progress;  // status lines (may be empty)
 };
 
