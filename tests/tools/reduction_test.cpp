@@ -243,7 +243,7 @@ TEST(LineariseHangingLoad, RigidCraneWithAStiffLuffingRopeGivesPendulumAndBounce
 
 // All modes in the reduced crane against the full crane: the two differ only by the full
 // model's exact large-rotation kinematics, chiefly the geometric softening of the compressed
-// boom (docs/rfe-model.md sec. 11: a few per cent at most for these data).
+// boom (docs/rfe-model.md sec. 7: a few per cent at most for these data).
 TEST(LineariseHangingLoad, AllModesAgreeWithTheFullCraneUpToGeometricSoftening) {
   const OnshoreCraneParams p;
   constexpr int kN = 8;
