@@ -365,14 +365,19 @@ void BM_RfekitSwing(benchmark::State& state) {
 
 BENCHMARK(BM_MujocoRk4Step)->Arg(20)->Arg(100)->Arg(500)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RfekitRk4Step)->Arg(20)->Arg(100)->Arg(500)->Unit(benchmark::kMicrosecond);
-// Steps of 9 ms and 4.5 ms with both MuJoCo integrators (and 1 ms with Euler below n = 500: the
-// n = 500 run would take minutes).
+// Semi-implicit Euler at steps of 9 ms and 4.5 ms (and 1 ms below n = 500: the n = 500 run would
+// take minutes). mjINT_IMPLICIT at n = 20, 100 only: it costs 3-4x Euler there for the same tip
+// error, and at n = 500 it overflows mjData's default stack (its dense nv x nv derivatives).
 BENCHMARK(BM_MujocoSwing)
-    ->ArgsProduct({{20, 100, 500}, {9000, 4500}, {mjINT_EULER, mjINT_IMPLICIT}})
+    ->ArgsProduct({{20, 100, 500}, {9000, 4500}, {mjINT_EULER}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK(BM_MujocoSwing)
     ->ArgsProduct({{20, 100}, {1000}, {mjINT_EULER}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK(BM_MujocoSwing)
+    ->ArgsProduct({{20, 100}, {9000, 4500}, {mjINT_IMPLICIT}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 // rtol 1e-4, 3e-5, 1e-5, 1e-6.

@@ -432,9 +432,6 @@ double ChainPotentialEnergy(const RfeModel& model, PlanarChainWorkspace& ws,
   return u;
 }
 
-}  // namespace rfekit::rfe
-
-namespace rfekit::rfe {
 
 ChainArmatureFactor::ChainArmatureFactor(const RfeModel& model)
     : bodies(model.ElementCount() + 1),

@@ -9,6 +9,13 @@
 // sides, the functionals and the optimisers in the same order, so the numbers are in fact
 // bit-identical; 1e-9 leaves room only for a different summation order in a library, never for a
 // change of a model or an optimiser path.
+//
+// The full model's runs were recorded with CVODE's dense difference-quotient solver, which is the
+// reference path now (crane::CvodeSolverKind::kDense): simulate replays them on it, bit for bit.
+// The study's full-model verification runs on the default solver since 15 Dec 2026 (GMRES with
+// the boom's O(n) Newton block, docs/rfe-model.md sec. 11), which integrates the same equations
+// to the same tolerances but takes other steps: its objective is held to kIntegration, the bound
+// that tests/crane/implicit_full_boom_test.cpp holds the two solvers to (200 rtol).
 
 #include <cmath>
 #include <fstream>
@@ -25,6 +32,7 @@ namespace rfekit {
 namespace {
 
 constexpr double kRelative = 1e-9;
+constexpr double kIntegration = 200.0 * 1e-6;  // 200 x the simulator's rtol
 
 nlohmann::json References() {
   std::ifstream in(std::string(RFEKIT_TEST_DATA_DIR) + "/reference/onshore_numbers.json");
@@ -35,8 +43,9 @@ io::LoadedModel Model(const std::string& relative) {
   return io::LoadModel(std::string(RFEKIT_SOURCE_DIR) + "/" + relative);
 }
 
-::testing::AssertionResult Close(double value, double reference, const std::string& what) {
-  if (std::abs(value - reference) <= kRelative * std::abs(reference)) {
+::testing::AssertionResult Close(double value, double reference, const std::string& what,
+                                 double relative = kRelative) {
+  if (std::abs(value - reference) <= relative * std::abs(reference)) {
     return ::testing::AssertionSuccess();
   }
   return ::testing::AssertionFailure() << what << ": " << value << " (reference " << reference
@@ -60,7 +69,9 @@ TEST(OnshoreReference, SimulateReproducesTheRecordedObjectives) {
     const crane::DriveProblem problem = file.crane->Problem(*model);
     const auto drives = problem.parameterisation.Build(problem.initial_decision);
     crane::Simulator simulator(*model, problem.criteria);
-    const crane::SimulationResult result = simulator.Run(drives);
+    crane::SimulationOptions options;
+    options.cvode_solver = crane::CvodeSolverKind::kDense;  // as recorded
+    const crane::SimulationResult result = simulator.Run(drives, options);
     const std::string what = r["model"].get<std::string>() + " " + boom + " " + o.variant;
     ASSERT_TRUE(result.ok) << what << ": " << result.BriefReport();
     EXPECT_TRUE(Close(result.objective, r["objective"], what));
@@ -96,7 +107,7 @@ TEST(OnshoreReference, OptimizeReproducesTheRecordedStudies) {
               options.boom == crane::BoomForm::kRigid ? recorded / 2 : recorded)
         << what;
     EXPECT_TRUE(Close(s.main.verification.result.objective, r["verification_objective"],
-                      what + " verification"));
+                      what + " verification", kIntegration));
     if (!r["rigid_optimal_objective"].is_null()) {
       EXPECT_TRUE(Close(s.rigid_optimal.result.objective, r["rigid_optimal_objective"],
                         what + " rigid optimum"));
