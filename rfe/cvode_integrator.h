@@ -57,9 +57,9 @@ struct CvodeOptions {
   CvodeLinearSolver linear_solver = CvodeLinearSolver::kDense;
   int krylov_dimension = 10;  // kKrylov: largest Krylov subspace (GMRES iterations), in [1, 500]
   // kKrylov: CVODE calls the preconditioner setup at least every this many steps (CVODE's
-  // msbp, default 20; also on a gamma change > 30 % or a convergence failure); >= 1. 1 keeps P
-  // current with the state, which pays when the setup costs about one right-hand side.
-  int preconditioner_setup_frequency = 1;
+  // msbp; also on a gamma change > 30 % or a convergence failure); >= 1. For the full crane 10..20
+  // measured ~13 % cheaper than 1 (a setup every step) with no more GMRES iterations.
+  int preconditioner_setup_frequency = 20;
   // kKrylov: the linear solves' tolerance factor (CVodeSetEpsLin, CVODE default 0.05); > 0.
   double linear_tolerance_factor = 0.05;
   // BDF stability limit detection (CVodeSetStabLimDet): lowers the order when BDF 3-5 would be

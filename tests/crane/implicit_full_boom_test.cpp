@@ -32,8 +32,8 @@ using onshore::OnshoreModel;
 // that error. 200 rtol (2e-4 relative) bounds it with margin; a wrong Newton block (a sign, a
 // missing gamma) does not show as a small difference but as a failed or much costlier run, and
 // a wrong right-hand side is not what is tested here (both share it). Measured: Omega within
-// 1.2e-6..4.5e-6 relative, the positions within 1.4e-6, the rope force within 1.4e-5 and the
-// tip deflection (a small quantity: relative to its own largest value) within 7.8e-5.
+// 8e-7..6.3e-6 relative, the positions within 1.3e-6, the rope force within 1.3e-5 and the
+// tip deflection (a small quantity: relative to its own largest value) within 2.5e-5.
 constexpr double kRtol = 1e-6;
 constexpr double kAgreement = 200.0 * kRtol;
 

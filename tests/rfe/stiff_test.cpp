@@ -235,6 +235,7 @@ TEST(StiffChain, CvodeKrylovWithTheExactNewtonPreconditionerMatchesTheClosedForm
   options.rtol = 1e-8;  // as the dense run above
   options.atol = 1e-10;
   options.linear_solver = CvodeLinearSolver::kKrylov;
+  options.preconditioner_setup_frequency = 1;  // P at every step (the count checked below)
   Eigen::VectorXd x = InitialState();
   const IntegrationSummary summary = CvodeIntegrator(options).Integrate(chain, 0.0, kEndTime, x);
   ASSERT_EQ(summary.termination, IntegrationTermination::kSuccess) << summary.BriefReport();
