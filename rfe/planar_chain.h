@@ -151,7 +151,6 @@ double ChainPotentialEnergy(const RfeModel& model, PlanarChainWorkspace& ws,
                             const Eigen::Vector2d& base, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Vector2d& gravity);
 
-
 // The articulated-body factorisation of the joint-space matrix H(q) + diag(armature) (n + 1
 // square, kg m^2): the joint-space mass matrix of ChainMassMatrix with an "armature" a_i added to
 // joint i, the matrix of the implicit integrator's reduced Newton system

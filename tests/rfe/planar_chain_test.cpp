@@ -317,8 +317,8 @@ TEST(PlanarChain, FreeUndampedChainConservesEnergyInLargeRotations) {
 
 // The armature solve (H(q) + diag(a)) y = r of the implicit integrator's Newton system against a
 // dense LU solve of ChainMassMatrix + diag(a): two independent routes (the O(n) articulated-body
-// recursion, the O(n^2) composite-rigid-body matrix). kRoundOff relative to |y|: H's condition
-// at n = 30 is ~1e6, the armatures of a Newton matrix add to the diagonal and only improve it.
+// recursion, the O(n^2) composite-rigid-body matrix). kRoundOff relative to |y|, as for the
+// forward dynamics above: the armatures add to H's diagonal and only improve its condition.
 TEST(PlanarChain, ArmatureSolveEqualsDenseMassMatrixPlusDiagonal) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
