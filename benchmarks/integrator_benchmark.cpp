@@ -165,7 +165,87 @@ void BM_StiffChainRk4(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(steps);
 }
 
+// The same chain on CVODE's Krylov solver (rfe/cvode_integrator.h, kKrylov) with the exact Newton
+// preconditioner through OdeSystem's hooks: eliminating the displacements (docs/rfe-model.md
+// sec. 11, with M = I) leaves (I + (gamma beta + gamma^2) K) w = -gamma K (beta r_v + r_q +
+// gamma r_v), a tridiagonal system solved by the Thomas algorithm in O(n).
+class PreconditionedChain final : public OdeSystem {
+ public:
+  int StateSize() const override { return chain_.StateSize(); }
+  bool Derivative(double t, Eigen::Ref<const Eigen::VectorXd> x,
+                  Eigen::Ref<Eigen::VectorXd> xdot) override {
+    return chain_.Derivative(t, x, xdot);
+  }
+  bool HasPreconditioner() const override { return true; }
+  bool PreconditionerSetup(double, Eigen::Ref<const Eigen::VectorXd>, double gamma) override {
+    gamma_ = gamma;
+    const double a = gamma * kBeta + gamma * gamma;
+    // Forward elimination of the tridiagonal I + a K once per gamma: c' and the pivots.
+    for (int i = 0; i < kMasses; ++i) {
+      const double diag = 1.0 + a * ((i == 0 ? kSoft : kStiff) + (i + 1 < kMasses ? kStiff : 0.0));
+      const double lower = i == 0 ? 0.0 : -a * kStiff;
+      pivot_[i] = diag - (i == 0 ? 0.0 : lower * upper_[i - 1]);
+      upper_[i] = (i + 1 < kMasses ? -a * kStiff : 0.0) / pivot_[i];
+    }
+    lower_ = -a * kStiff;
+    return true;
+  }
+  bool PreconditionerSolve(Eigen::Ref<const Eigen::VectorXd> r,
+                           Eigen::Ref<Eigen::VectorXd> z) override {
+    const auto r_q = r.head(kMasses), r_v = r.tail(kMasses);
+    // b = -gamma K s with s = beta r_v + r_q + gamma r_v (K tridiagonal, written out).
+    for (int i = 0; i < kMasses; ++i) s_[i] = kBeta * r_v[i] + r_q[i] + gamma_ * r_v[i];
+    for (int i = 0; i < kMasses; ++i) {
+      double ks = (i == 0 ? kSoft : kStiff) * s_[i] + (i + 1 < kMasses ? kStiff * s_[i] : 0.0);
+      if (i > 0) ks -= kStiff * s_[i - 1];
+      if (i + 1 < kMasses) ks -= kStiff * s_[i + 1];
+      w_[i] = -gamma_ * ks;
+    }
+    for (int i = 0; i < kMasses; ++i) {
+      w_[i] = (w_[i] - (i == 0 ? 0.0 : lower_ * w_[i - 1])) / pivot_[i];
+    }
+    for (int i = kMasses - 2; i >= 0; --i) w_[i] -= upper_[i] * w_[i + 1];
+    z.tail(kMasses) = r_v + w_;
+    z.head(kMasses) = r_q + gamma_ * z.tail(kMasses);
+    return true;
+  }
+
+ private:
+  Chain chain_;
+  double gamma_ = 0.0, lower_ = 0.0;
+  Eigen::VectorXd pivot_ = Eigen::VectorXd::Zero(kMasses), upper_ = Eigen::VectorXd::Zero(kMasses);
+  Eigen::VectorXd s_ = Eigen::VectorXd::Zero(kMasses), w_ = Eigen::VectorXd::Zero(kMasses);
+};
+
+void BM_StiffChainCvodeKrylov(benchmark::State& state) {
+  const ChainSetup setup;
+  PreconditionedChain chain;
+  CvodeOptions options;
+  options.rtol = 1e-8;
+  options.atol = 1e-10;
+  options.linear_solver = rfekit::rfe::CvodeLinearSolver::kKrylov;
+  CvodeIntegrator cvode(options);
+  Eigen::VectorXd x(2 * kMasses);
+  rfekit::rfe::IntegrationSummary summary;
+  for (auto _ : state) {
+    x = setup.x0;
+    summary = cvode.Integrate(chain, 0.0, kEndTime, x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["steps"] = static_cast<double>(summary.steps);
+  state.counters["rhs"] = static_cast<double>(summary.rhs_evaluations);
+  state.counters["linear_iterations"] = static_cast<double>(summary.linear_iterations);
+  // Against the dense run's end state (the same tolerances): a check that the numbers are sane.
+  Chain dense_chain;
+  CvodeOptions dense = options;
+  dense.linear_solver = rfekit::rfe::CvodeLinearSolver::kDense;
+  Eigen::VectorXd xd = setup.x0;
+  CvodeIntegrator(dense).Integrate(dense_chain, 0.0, kEndTime, xd);
+  state.counters["diff_to_dense"] = (x - xd).cwiseAbs().maxCoeff();
+}
+
 BENCHMARK(BM_StiffChainCvode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StiffChainCvodeKrylov)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StiffChainRk4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
