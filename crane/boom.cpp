@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 
 #include "modal/modal_analysis.h"
+#include "rfe/damping_model.h"
 #include "rfe/planar_chain.h"
 
 namespace rfekit::crane {
@@ -183,8 +184,10 @@ class FullBoom final : public PlanarBoomBody {
         q_(n_ + 1),
         v_(n_ + 1),
         qdd_(n_ + 1),
+        damping_ws_(model.rfe),
         gravity_(0.0, -gravity) {
     tip_[0].x = model_->Length();
+    if (model_->Damping().HasNonDiagonalPart()) damping_tau_ = VectorXd::Zero(n_ + 1);
   }
 
   void SetState(double theta, double theta_dot, const double* q, const double* q_dot) override {
@@ -208,7 +211,7 @@ class FullBoom final : public PlanarBoomBody {
     tip_[0].force = tip_force;
     // ws_ holds the angles of q_ (from ChainKinematics, or the energy functions on the same q_):
     // the articulated-body pass reuses their cos and sin.
-    rfe::ChainForwardDynamicsAfterKinematics(*model_, ws_, q_, v_, Field(), tip_, no_torque_,
+    rfe::ChainForwardDynamicsAfterKinematics(*model_, ws_, q_, v_, Field(), tip_, JointTorques(),
                                              qdd_);
     Eigen::Map<VectorXd>(q_ddot, n_) = qdd_.tail(n_);
     return qdd_[0];
@@ -218,7 +221,7 @@ class FullBoom final : public PlanarBoomBody {
                                  double* q_ddot) override {
     tip_[0].force = tip_force;
     const double moment = rfe::ChainForwardDynamicsPrescribedAfterKinematics(
-        *model_, ws_, q_, v_, theta_ddot, Field(), tip_, no_torque_, qdd_);
+        *model_, ws_, q_, v_, theta_ddot, Field(), tip_, JointTorques(), qdd_);
     Eigen::Map<VectorXd>(q_ddot, n_) = qdd_.tail(n_);
     return moment;
   }
@@ -259,6 +262,16 @@ class FullBoom final : public PlanarBoomBody {
   double DeformationScale() const override { return 1e-3; }  // rad, a typical sde rotation
 
  private:
+  // Joint torques beyond the chain's diagonal sde dampers: none (stiffness damping), or the
+  // modal / Rayleigh models' alpha M phi' + W diag(delta) W^T phi' (rfe/damping_model.h), on
+  // the sdes only (never on the foot pin: the boom's rigid rotation is not damped).
+  const VectorXd& JointTorques() {
+    if (damping_tau_.size() == 0) return no_torque_;
+    damping_tau_.setZero();
+    rfe::AddDeformationDampingTorques(*model_, v_.tail(n_), damping_tau_.tail(n_), damping_ws_);
+    return damping_tau_;
+  }
+
   // Gravity in the foot's translating frame: g - a_foot.
   Vector2d Field() const {
     return moving_base_ ? Vector2d(gravity_ - base_.acceleration) : gravity_;
@@ -269,6 +282,8 @@ class FullBoom final : public PlanarBoomBody {
   rfe::PlanarChainWorkspace ws_;
   VectorXd q_, v_, qdd_;                 // rad, rad/s, rad/s^2: chain coordinates (n + 1)
   VectorXd no_torque_;                   // empty: no joint torques beyond the sdes'
+  VectorXd damping_tau_;                 // N m (n + 1, or empty): non-diagonal sde damping
+  rfe::DampingWorkspace damping_ws_;
   Vector2d gravity_;                     // m/s^2, (0, -g)
   std::array<rfe::PointForce, 1> tip_;  // N, the crane's force on the tip
 };

@@ -176,9 +176,19 @@ ModalBasis ComputeModalBasis(const rfe::RfeModel& model, int m, const ModalOptio
   basis.h = v.transpose() * model.RotationCoupling();
   basis.d = v.transpose() * model.GravityCoupling();
   basis.psi_tip = v.transpose() * model.TransverseInfluence(model.Length());
-  Eigen::VectorXd dk(n);
-  for (int j = 0; j < n; ++j) dk[j] = model.Sdes()[j].damping;
-  basis.damping = v.transpose() * dk.asDiagonal() * v;
+  if (model.Damping().model == rfe::DampingModel::kStiffness) {
+    Eigen::VectorXd dk(n);
+    for (int j = 0; j < n; ++j) dk[j] = model.Sdes()[j].damping;
+    basis.damping = v.transpose() * dk.asDiagonal() * v;
+  } else {
+    // Modal and Rayleigh damping are diagonal in the clamped modes (rfe/damping_model.h):
+    // C_p = diag(2 zeta_k omega_k), exactly, instead of a projection whose off-diagonal entries
+    // would be round-off.
+    basis.damping = Eigen::MatrixXd::Zero(m, m);
+    for (int k = 0; k < m; ++k) {
+      basis.damping(k, k) = model.Damping().ModalCoefficient(k, basis.omega[k]);
+    }
+  }
   return basis;
 }
 

@@ -20,7 +20,9 @@ struct ModalBasis {
   Eigen::VectorXd h;         // (m) rotation-deformation coupling h = V_m^T M0
   Eigen::VectorXd d;         // (m) gravity coupling d = V_m^T D1
   Eigen::VectorXd psi_tip;   // m per unit p (m), transverse tip displacement psi_T = V_m^T t
-  Eigen::MatrixXd damping;   // 1/s (m x m), C_p = V_m^T D V_m
+  // 1/s (m x m), C_p = V_m^T D V_m (stiffness model); diag(2 zeta_k omega_k) for the modal and
+  // Rayleigh models (rfe::DampingTerms::ModalCoefficient), which are diagonal in the modes.
+  Eigen::MatrixXd damping;
 };
 
 }  // namespace rfekit::modal

@@ -2,6 +2,7 @@
 // Beam description: the data of a boom as read from the `[boom]` table of a model file
 // (docs/model-files.md). Plain data; the RFE discretisation lives in rfe/rfe_model.h.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,14 @@ struct PointMass {
   double inertia = 0.0;   // kg m^2, moment of inertia about its own centre (luffing plane), >= 0
 };
 
+// How the sde damping is built (docs/rfe-model.md sec. 2 and 11). Every model damps the
+// deformation only (the sde rates phi_1'..phi_n'), never the frame's rigid rotation.
+enum class DampingModel {
+  kStiffness,  // d_k = beta c_k (damping_ratio or sde_damping_time): mode k gets beta omega_k / 2
+  kModal,      // the lowest modes' ratios given, every higher mode at most a given bound
+  kRayleigh,   // D = alpha M + beta K through the ratios of two given modes
+};
+
 // The whole beam: clamped at its foot in its floating frame.
 struct BeamSpec {
   int elements = 20;                    // primary division: segments over the whole beam, >= 1
@@ -36,6 +45,16 @@ struct BeamSpec {
   // (beta = 2 zeta / omega_1) or directly as beta. When neither is set the beam is undamped.
   std::optional<double> damping_ratio;  // -, zeta_1 in [0, 1)
   std::optional<double> sde_damping_time;  // s, beta >= 0
+  // The damping model; kStiffness (the default) uses the two keys above and nothing below.
+  DampingModel damping_model = DampingModel::kStiffness;
+  // kModal: zeta_1..zeta_r of the lowest r clamped modes (r >= 1, r <= n, each in [0, 1)), and
+  // the bound zeta_h in [0, 1) on the ratio of every higher mode r+1..n (docs/rfe-model.md sec. 11).
+  std::vector<double> modal_damping_ratios;  // -
+  double higher_mode_damping_ratio = 0.0;    // -
+  // kRayleigh: two clamped modes i < j (1-based, j <= n) and their damping ratios, each in [0, 1);
+  // alpha and beta must come out >= 0 (zeta_i / zeta_j between omega_i / omega_j and omega_j / omega_i).
+  std::array<int, 2> rayleigh_modes = {1, 2};                 // -
+  std::array<double, 2> rayleigh_damping_ratios = {0.0, 0.0};  // -
 
   double Length() const {
     double l = 0.0;

@@ -63,6 +63,28 @@ void Validate(const BeamSpec& spec) {
     Fail("boom.damping_ratio", "in [0, 1)", *spec.damping_ratio);
   }
   if (spec.sde_damping_time) RequireNonNegative("boom.sde_damping_time", *spec.sde_damping_time);
+  const auto ratio = [](const std::string& field, double v) {
+    if (!(v >= 0.0 && v < 1.0)) Fail(field, "in [0, 1)", v);
+  };
+  if (spec.damping_model != DampingModel::kStiffness) {
+    if (spec.damping_ratio || spec.sde_damping_time) {
+      throw std::invalid_argument(
+          "boom.damping_ratio and boom.sde_damping_time belong to the stiffness damping model: "
+          "leave them out with the modal or Rayleigh model");
+    }
+  }
+  if (spec.damping_model == DampingModel::kModal) {
+    for (size_t k = 0; k < spec.modal_damping_ratios.size(); ++k) {
+      ratio("boom.modal_damping_ratios[" + std::to_string(k) + "]", spec.modal_damping_ratios[k]);
+    }
+    ratio("boom.higher_mode_damping_ratio", spec.higher_mode_damping_ratio);
+  }
+  if (spec.damping_model == DampingModel::kRayleigh) {
+    for (size_t k = 0; k < 2; ++k) {
+      ratio("boom.rayleigh_damping_ratios[" + std::to_string(k) + "]",
+            spec.rayleigh_damping_ratios[k]);
+    }
+  }
 }
 
 // Mass, first and second moment of the beam's distributed mass over [a, b], moments taken about
@@ -205,11 +227,20 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
         "] m has no mass (mass_per_length of the last section and point masses are all 0)");
   }
 
-  // Damping d_k = beta c_k (docs/rfe-model.md sec. 2): beta given, or beta = 2 zeta_1 / omega_1.
-  if (spec.sde_damping_time) {
-    model.beta_ = *spec.sde_damping_time;
-  } else if (spec.damping_ratio) {
-    model.beta_ = 2.0 * *spec.damping_ratio / model.FirstClampedFrequency();
+  // Damping d_k = beta c_k (docs/rfe-model.md sec. 2): beta given, or beta = 2 zeta_1 / omega_1;
+  // the modal and Rayleigh models add alpha M + W diag(delta) W^T (sec. 11, rfe/damping_model.h).
+  if (spec.damping_model == DampingModel::kStiffness) {
+    if (spec.sde_damping_time) {
+      model.beta_ = *spec.sde_damping_time;
+    } else if (spec.damping_ratio) {
+      model.beta_ = 2.0 * *spec.damping_ratio / model.FirstClampedFrequency();
+    }
+    model.damping_terms_.beta = model.beta_;
+  } else {
+    Eigen::VectorXd c(n);
+    for (int k = 0; k < n; ++k) c[k] = model.sdes_[k].stiffness;
+    model.damping_terms_ = BuildDampingTerms(spec, model.MassMatrix(), c, 0.0);
+    model.beta_ = model.damping_terms_.beta;
   }
   for (SpringDampingElement& sde : model.sdes_) {
     sde.damping = model.beta_ * sde.stiffness;
@@ -298,7 +329,13 @@ Eigen::MatrixXd RfeModel::StiffnessMatrix() const {
 Eigen::MatrixXd RfeModel::DampingMatrix() const {
   Eigen::VectorXd d(ElementCount());
   for (int k = 0; k < ElementCount(); ++k) d[k] = sdes_[k].damping;
-  return d.asDiagonal();
+  Eigen::MatrixXd dm = d.asDiagonal();
+  if (damping_terms_.alpha != 0.0) dm += damping_terms_.alpha * MassMatrix();
+  if (damping_terms_.CorrectedModes() > 0) {
+    const Eigen::MatrixXd& w = damping_terms_.mass_modes;
+    dm += w * damping_terms_.modal_correction.asDiagonal() * w.transpose();
+  }
+  return dm;
 }
 
 Eigen::SparseMatrix<double> RfeModel::SparseMassMatrix() const {
@@ -321,6 +358,7 @@ Eigen::SparseMatrix<double> RfeModel::SparseStiffnessMatrix() const {
 }
 
 Eigen::SparseMatrix<double> RfeModel::SparseDampingMatrix() const {
+  if (damping_terms_.HasNonDiagonalPart()) return DampingMatrix().sparseView();
   return Diagonal(DampingMatrix());
 }
 

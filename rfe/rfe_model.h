@@ -14,6 +14,7 @@
 #include <Eigen/SparseCore>
 
 #include "rfe/beam.h"
+#include "rfe/damping_model.h"
 
 namespace rfekit::rfe {
 
@@ -58,18 +59,22 @@ class RfeModel {
   double FirstMoment() const;    // kg m, S_1 about the foot (undeformed)
   double FootInertia() const;    // kg m^2, J_O about the foot (undeformed), rfe inertias included
   double DampingBeta() const { return beta_; }  // s, d_k = beta c_k
+  // The whole damping model: beta plus, for the modal and Rayleigh models, the non-diagonal part
+  // alpha M + W diag(delta) W^T that rfe::AddDeformationDampingTorques applies (damping_model.h).
+  const DampingTerms& Damping() const { return damping_terms_; }
   bool HasAxial() const;         // every section has EA
 
   // Linearised about the undeformed shape, clamped at the foot; coordinates phi_1..phi_n
   // (bending only). M is the exact kinetic energy of the rigid rfes (rotary inertia included).
   Eigen::MatrixXd MassMatrix() const;
   Eigen::MatrixXd StiffnessMatrix() const;   // diag(c_k)
-  Eigen::MatrixXd DampingMatrix() const;     // diag(d_k)
+  // diag(d_k), plus alpha M + W diag(delta) W^T for the modal and Rayleigh models (dense).
+  Eigen::MatrixXd DampingMatrix() const;
   // M is dense in joint coordinates: SparseMassMatrix holds n^2 entries. For large n use
   // ApplyMass (O(n), the nested suffix-sum structure of M) instead.
   Eigen::SparseMatrix<double> SparseMassMatrix() const;
   Eigen::SparseMatrix<double> SparseStiffnessMatrix() const;
-  Eigen::SparseMatrix<double> SparseDampingMatrix() const;
+  Eigen::SparseMatrix<double> SparseDampingMatrix() const;  // n^2 entries when not diagonal
 
   // y = M x in O(n) without forming M (M_jk = sum_{i >= max(j,k)} [...], docs/rfe-model.md
   // sec. 5), by a forward pass for the rfe displacements and a backward pass for the moments
@@ -107,6 +112,7 @@ class RfeModel {
   std::vector<int> section_elements_;
   double length_ = 0.0;
   double beta_ = 0.0;
+  DampingTerms damping_terms_;
 };
 
 // Primary division of `spec` (validated by the caller): segments per section. A section with its
