@@ -3,6 +3,7 @@
 
 #include "tools/io/model_file.h"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -22,6 +23,9 @@ namespace {
 
 const std::filesystem::path kSourceDir = RFEKIT_SOURCE_DIR;
 const std::filesystem::path kDataDir = RFEKIT_TEST_DATA_DIR;
+
+// One valid section, for the damping cases.
+#define RFEKIT_DOC_SECTION "[[boom.section]]\nlength = 30.0\nEI = 1.5e9\nmass_per_length = 266.67\n"
 
 // Field-by-field comparison, exact: the example writes the defaults as decimal literals that
 // round-trip to the same doubles (and the angles go through the same expression deg * pi / 180),
@@ -182,6 +186,32 @@ TEST(ModelFile, ABoomTableDescribesTheWholeBoom) {
   ASSERT_EQ(b.point_masses.size(), 1u);
   EXPECT_EQ(b.point_masses[0].inertia, 10.0);
   EXPECT_EQ(b.Length(), 30.0);
+}
+
+TEST(ModelFile, DampingModelsAreRead) {
+  // docs/model-files.md [boom]: the default is the stiffness model, unchanged.
+  EXPECT_EQ(test::LoadOnshoreParamsFromString("").boom.damping_model,
+            rfe::DampingModel::kStiffness);
+  const rfe::BeamSpec modal = LoadBeamSpecFromString(
+      "[boom]\ndamping_model = \"modal\"\nmodal_damping_ratios = [0.02, 0.025, 0.03]\n"
+      "higher_mode_damping_ratio = 0.05\n" RFEKIT_DOC_SECTION);
+  EXPECT_EQ(modal.damping_model, rfe::DampingModel::kModal);
+  EXPECT_EQ(modal.modal_damping_ratios, (std::vector<double>{0.02, 0.025, 0.03}));
+  EXPECT_EQ(modal.higher_mode_damping_ratio, 0.05);
+  EXPECT_FALSE(modal.damping_ratio.has_value());
+  const rfe::BeamSpec rayleigh = LoadBeamSpecFromString(
+      "[boom]\ndamping_model = \"rayleigh\"\nrayleigh_modes = [1, 3]\n"
+      "rayleigh_damping_ratios = [0.02, 0.03]\n" RFEKIT_DOC_SECTION);
+  EXPECT_EQ(rayleigh.damping_model, rfe::DampingModel::kRayleigh);
+  EXPECT_EQ(rayleigh.rayleigh_modes, (std::array<int, 2>{1, 3}));
+  EXPECT_EQ(rayleigh.rayleigh_damping_ratios, (std::array<double, 2>{0.02, 0.03}));
+  // The example file of the modal model loads, and only its damping differs from onshore.toml.
+  auto example = test::LoadOnshoreParams(kSourceDir / "examples/onshore-modal-damping.toml");
+  EXPECT_EQ(example.boom.damping_model, rfe::DampingModel::kModal);
+  EXPECT_EQ(example.name, "onshore-modal-damping");
+  example.boom = crane::onshore::OnshoreCraneParams{}.boom;
+  example.name = crane::onshore::OnshoreCraneParams{}.name;
+  ExpectSameModel(example, crane::onshore::OnshoreCraneParams{});
 }
 
 TEST(ModelFile, TheShortExampleOfTheDocsLoads) {
@@ -557,6 +587,78 @@ const BadCase kBadCases[] = {
      nullptr, Loader::kBeam},
     {"BeamFileUnknownTable", "[bom]\n" RFEKIT_TEST_SECTION,
      "<string>:1:2: error: key 'bom'", "did you mean 'boom'?", Loader::kBeam},
+    // The damping models (docs/model-files.md [boom], docs/rfe-model.md sec. 11).
+    {"DampingModelMisspelt", "[boom]\ndamping_model = \"modall\"\n" RFEKIT_TEST_SECTION,
+     "<string>:2:17: error: key 'boom.damping_model': expected one of \"stiffness\", \"modal\", "
+     "\"rayleigh\", found \"modall\" (a string)",
+     "did you mean 'modal'?"},
+    {"ModalWithoutRatios",
+     "[boom]\ndamping_model = \"modal\"\nhigher_mode_damping_ratio = 0.05\n" RFEKIT_TEST_SECTION,
+     "<string>:1:1: error: key 'boom.modal_damping_ratios': expected the damping ratios of the "
+     "lowest clamped modes, e.g. [0.02, 0.02, 0.03], with damping_model = \"modal\", found "
+     "nothing"},
+    {"ModalWithoutBound",
+     "[boom]\ndamping_model = \"modal\"\nmodal_damping_ratios = [0.02]\n" RFEKIT_TEST_SECTION,
+     "<string>:1:1: error: key 'boom.higher_mode_damping_ratio': expected the bound on the "
+     "damping ratio of every higher clamped mode"},
+    {"ModalRatioOutOfRange",
+     "[boom]\ndamping_model = \"modal\"\nmodal_damping_ratios = [0.02, 1.5]\n"
+     "higher_mode_damping_ratio = 0.05\n" RFEKIT_TEST_SECTION,
+     "<string>:3:31: error: key 'boom.modal_damping_ratios[1]': expected a number in [0, 1) "
+     "(dimensionless) (a modal damping ratio), found 1.5"},
+    {"ModalBoundOutOfRange",
+     "[boom]\ndamping_model = \"modal\"\nmodal_damping_ratios = [0.02]\n"
+     "higher_mode_damping_ratio = -0.05\n" RFEKIT_TEST_SECTION,
+     "<string>:4:29: error: key 'boom.higher_mode_damping_ratio': expected a number in [0, 1)"},
+    {"ModalRatiosEmpty",
+     "[boom]\ndamping_model = \"modal\"\nmodal_damping_ratios = []\n"
+     "higher_mode_damping_ratio = 0.05\n" RFEKIT_TEST_SECTION,
+     "<string>:3:24: error: key 'boom.modal_damping_ratios': expected at least one damping ratio "
+     "(of clamped mode 1), found an empty array"},
+    {"ModalMoreRatiosThanModes",
+     "[boom]\nelements = 2\ndamping_model = \"modal\"\nmodal_damping_ratios = [0.02, 0.02, 0.03]\n"
+     "higher_mode_damping_ratio = 0.05\n" RFEKIT_TEST_SECTION,
+     "<string>:4:24: error: key 'boom.modal_damping_ratios': expected a damping model that the "
+     "boom's clamped modes allow, found boom.modal_damping_ratios must list between 1 and n = 2 "
+     "ratios (one per clamped mode), got 3"},
+    {"StiffnessKeyWithModal",
+     "[boom]\ndamping_model = \"modal\"\ndamping_ratio = 0.02\nmodal_damping_ratios = [0.02]\n"
+     "higher_mode_damping_ratio = 0.05\n" RFEKIT_TEST_SECTION,
+     "<string>:3:17: error: key 'boom.damping_ratio': expected only the keys of damping_model = "
+     "\"modal\" (modal_damping_ratios, higher_mode_damping_ratio), found damping_ratio, a key of "
+     "damping_model = \"stiffness\"",
+     "set damping_model = \"stiffness\" or remove damping_ratio"},
+    {"ModalKeyWithTheDefaultModel", "[boom]\nmodal_damping_ratios = [0.02]\n" RFEKIT_TEST_SECTION,
+     "<string>:2:24: error: key 'boom.modal_damping_ratios': expected only the keys of "
+     "damping_model = \"stiffness\" (damping_ratio, sde_damping_time), found modal_damping_ratios, "
+     "a key of damping_model = \"modal\""},
+    {"RayleighModesUnordered",
+     "[boom]\ndamping_model = \"rayleigh\"\nrayleigh_modes = [3, 1]\n"
+     "rayleigh_damping_ratios = [0.02, 0.02]\n" RFEKIT_TEST_SECTION,
+     "<string>:3:18: error: key 'boom.rayleigh_modes': expected two clamped mode numbers [i, j], "
+     "integers 1 <= i < j, found [3, 1]"},
+    {"RayleighModeNotAnInteger",
+     "[boom]\ndamping_model = \"rayleigh\"\nrayleigh_modes = [1.0, 3]\n"
+     "rayleigh_damping_ratios = [0.02, 0.02]\n" RFEKIT_TEST_SECTION,
+     "<string>:3:19: error: key 'boom.rayleigh_modes[0]': expected a clamped mode number, an "
+     "integer in [1, 100000], found 1.0"},
+    {"RayleighOneRatio",
+     "[boom]\ndamping_model = \"rayleigh\"\nrayleigh_modes = [1, 3]\n"
+     "rayleigh_damping_ratios = [0.02]\n" RFEKIT_TEST_SECTION,
+     "<string>:4:27: error: key 'boom.rayleigh_damping_ratios': expected two damping ratios, one "
+     "per rayleigh_modes entry, found 1 value"},
+    {"RayleighModeBeyondTheElements",
+     "[boom]\nelements = 4\ndamping_model = \"rayleigh\"\nrayleigh_modes = [1, 9]\n"
+     "rayleigh_damping_ratios = [0.02, 0.02]\n" RFEKIT_TEST_SECTION,
+     "<string>:4:18: error: key 'boom.rayleigh_modes': expected a damping model that the boom's "
+     "clamped modes allow, found boom.rayleigh_modes must be two clamped modes i < j in [1, n = "
+     "4], got [1, 9]"},
+    {"RayleighNeedsANegativeCoefficient",
+     "[boom]\ndamping_model = \"rayleigh\"\nrayleigh_modes = [1, 2]\n"
+     "rayleigh_damping_ratios = [0.3, 0.01]\n" RFEKIT_TEST_SECTION,
+     "<string>:4:27: error: key 'boom.rayleigh_damping_ratios': expected a damping model that the "
+     "boom's clamped modes allow, found boom.rayleigh_damping_ratios [0.3, 0.01] of modes 1 and "
+     "2"},
 };
 
 class BadModel : public ::testing::TestWithParam<BadCase> {};

@@ -33,7 +33,8 @@ using rfekit::testing::ReadAll;
 
 TEST(Plausibility, TheShippedModelsRaiseNoWarning) {
   EXPECT_TRUE(PlausibilityWarnings(LoadBuiltinModel()).empty());
-  for (const char* name : {"onshore.toml", "onshore-beta0.toml", "aframe.toml"}) {
+  for (const char* name :
+       {"onshore.toml", "onshore-beta0.toml", "onshore-modal-damping.toml", "aframe.toml"}) {
     const LoadedModel m = LoadModel(fs::path(RFEKIT_SOURCE_DIR) / "examples" / name);
     const auto w = PlausibilityWarnings(m);
     EXPECT_TRUE(w.empty()) << name << ": " << (w.empty() ? "" : w.front());

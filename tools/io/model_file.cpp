@@ -29,8 +29,17 @@ using Bound = crane::NumberRule::Bound;
 // ranges); each kind declares its own.
 
 const std::vector<std::string> kCommonTables = {"boom", "crane", "objective", "constraint"};
-const std::vector<std::string> kBoomKeys = {"elements", "damping_ratio", "sde_damping_time",
-                                            "section", "point_mass"};
+const std::vector<std::string> kBoomKeys = {
+    "elements",        "damping_ratio",        "sde_damping_time",
+    "damping_model",   "modal_damping_ratios", "higher_mode_damping_ratio",
+    "rayleigh_modes",  "rayleigh_damping_ratios", "section",
+    "point_mass"};
+// The damping models of rfe::DampingModel (in its order) and the keys each one takes.
+const std::vector<std::string> kDampingModels = {"stiffness", "modal", "rayleigh"};
+const std::vector<std::vector<std::string>> kDampingModelKeys = {
+    {"damping_ratio", "sde_damping_time"},
+    {"modal_damping_ratios", "higher_mode_damping_ratio"},
+    {"rayleigh_modes", "rayleigh_damping_ratios"}};
 const std::vector<std::string> kSectionKeys = {"length", "EI", "EI_lateral", "GJ",
                                                "EA", "mass_per_length", "elements"};
 const std::vector<std::string> kPointMassKeys = {"position", "mass", "inertia"};
@@ -435,8 +444,88 @@ toml::table Parse(std::string_view text, const std::string& source) {
   }
 }
 
+// damping_model and the keys of the chosen model (docs/model-files.md, docs/rfe-model.md sec. 11);
+// a key of another model is an error, so that no setting is silently ignored.
+void ReadDampingModel(const TableView& boom, rfe::BeamSpec& spec) {
+  const int model = boom.Choice("damping_model", 0, kDampingModels);
+  spec.damping_model = static_cast<rfe::DampingModel>(model);
+  for (std::size_t other = 0; other < kDampingModels.size(); ++other) {
+    if (static_cast<int>(other) == model) continue;
+    for (const std::string& key : kDampingModelKeys[other]) {
+      if (!boom.Has(key)) continue;
+      std::string own;
+      for (const std::string& k : kDampingModelKeys[model]) own += (own.empty() ? "" : ", ") + k;
+      boom.FailAt(key,
+                  "only the keys of damping_model = \"" + kDampingModels[model] + "\" (" + own +
+                      ")",
+                  key + ", a key of damping_model = \"" + kDampingModels[other] + "\"",
+                  "set damping_model = \"" + kDampingModels[other] + "\" or remove " + key);
+    }
+  }
+  const Rule ratio = Rule::Between(Bound::kClosed, 0.0, 1.0, Bound::kOpen, "-",
+                                   "(a modal damping ratio)");
+  if (spec.damping_model == rfe::DampingModel::kModal) {
+    if (!boom.Has("modal_damping_ratios")) {
+      boom.FailMissing("modal_damping_ratios",
+                       "the damping ratios of the lowest clamped modes, e.g. [0.02, 0.02, 0.03], "
+                       "with damping_model = \"modal\"");
+    }
+    spec.modal_damping_ratios = boom.RealList("modal_damping_ratios", {}, ratio);
+    if (spec.modal_damping_ratios.empty()) {
+      boom.FailAt("modal_damping_ratios", "at least one damping ratio (of clamped mode 1)",
+                  "an empty array");
+    }
+    const std::optional<double> zh = boom.OptionalReal("higher_mode_damping_ratio", ratio);
+    if (!zh) {
+      boom.FailMissing("higher_mode_damping_ratio",
+                       "the bound on the damping ratio of every higher clamped mode, e.g. 0.05, "
+                       "with damping_model = \"modal\"");
+    }
+    spec.higher_mode_damping_ratio = *zh;
+  }
+  if (spec.damping_model == rfe::DampingModel::kRayleigh) {
+    const toml::node* modes = boom.Node("rayleigh_modes");
+    if (modes == nullptr) {
+      boom.FailMissing("rayleigh_modes", "two clamped modes i < j, e.g. [1, 3], with "
+                                         "damping_model = \"rayleigh\"");
+    }
+    const auto* a = modes->as_array();
+    const std::string expected = "two clamped mode numbers [i, j], integers 1 <= i < j";
+    if (a == nullptr || a->size() != 2) {
+      boom.FailAt("rayleigh_modes", expected,
+                  a == nullptr ? Describe(*modes)
+                               : "an array of " + std::to_string(a->size()) + " values");
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto* v = a->get(k)->as_integer();
+      if (v == nullptr || v->get() < 1 || v->get() > kMaxElements) {
+        boom.FailAtElement("rayleigh_modes", k, "a clamped mode number, an integer in [1, " +
+                                                    std::to_string(kMaxElements) + "]",
+                           Describe(*a->get(k)));
+      }
+      spec.rayleigh_modes[k] = static_cast<int>(v->get());
+    }
+    if (spec.rayleigh_modes[0] >= spec.rayleigh_modes[1]) {
+      boom.FailAt("rayleigh_modes", expected,
+                  "[" + std::to_string(spec.rayleigh_modes[0]) + ", " +
+                      std::to_string(spec.rayleigh_modes[1]) + "]");
+    }
+    if (!boom.Has("rayleigh_damping_ratios")) {
+      boom.FailMissing("rayleigh_damping_ratios",
+                       "the damping ratios of the two rayleigh_modes, e.g. [0.02, 0.02]");
+    }
+    const std::vector<double> z = boom.RealList("rayleigh_damping_ratios", {}, ratio);
+    if (z.size() != 2) {
+      boom.FailAt("rayleigh_damping_ratios", "two damping ratios, one per rayleigh_modes entry",
+                  std::to_string(z.size()) + (z.size() == 1 ? " value" : " values"));
+    }
+    spec.rayleigh_damping_ratios = {z[0], z[1]};
+  }
+}
+
 rfe::BeamSpec ReadBoom(const TableView& boom) {
   rfe::BeamSpec spec;  // BeamSpec defaults for what the file leaves out
+  ReadDampingModel(boom, spec);
   spec.damping_ratio = boom.OptionalReal(
       "damping_ratio", Rule::Between(Bound::kClosed, 0.0, 1.0, Bound::kOpen, "-",
                                "(zeta of the first clamped bending mode)"));
@@ -505,6 +594,14 @@ rfe::BeamSpec ReadBoom(const TableView& boom) {
     static_cast<void>(rfe::RfeModel::Build(spec));
   } catch (const std::invalid_argument& e) {
     std::string why = e.what();
+    // The damping model's checks that need the clamped modes (more ratios than modes, a Rayleigh
+    // pair that needs a negative coefficient), at the key that set them.
+    for (const std::string key :
+         {"modal_damping_ratios", "rayleigh_modes", "rayleigh_damping_ratios"}) {
+      if (why.rfind("boom." + key, 0) == 0) {
+        boom.FailAt(key, "a damping model that the boom's clamped modes allow", why);
+      }
+    }
     if (why.rfind("boom: ", 0) == 0) why = why.substr(6);
     if (why.find("has no mass") == std::string::npos) {
       boom.FailAt("section", "a boom the RFE division accepts", why);
