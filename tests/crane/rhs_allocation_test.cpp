@@ -105,6 +105,34 @@ TEST_P(CraneAllocation, RightHandSideOutputsEnergiesAndRunsAllocateNothing) {
   EXPECT_TRUE(result.ok);
 }
 
+// The full boom with the modal damping model (rfe/damping_model.h): its non-diagonal damping
+// torques (ApplyMass and the low-rank product) in the right-hand side allocate nothing either.
+TEST(CraneAllocation, FullBoomWithModalDampingAllocatesNothing) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by the sanitizer";
+#endif
+  onshore::OnshoreCraneParams params;
+  params.boom.damping_ratio.reset();
+  params.boom.damping_model = rfe::DampingModel::kModal;
+  params.boom.modal_damping_ratios = {0.02, 0.02, 0.02};
+  params.boom.higher_mode_damping_ratio = 0.05;
+  const onshore::OnshoreCrane crane{params};
+  const auto model = crane.Build({BoomForm::kFull, 0, 0, ""});
+  ASSERT_TRUE(model->BoomData()->rfe.Damping().HasNonDiagonalPart());
+  const DriveProblem problem = crane.Problem(*model);
+  const std::vector<optim::DriveFunction> drives =
+      problem.parameterisation.Build(problem.initial_decision);
+  auto system = model->MakeSystem();
+  system->SetDrives(drives);
+  const Eigen::VectorXd x = model->RepresentativeState();
+  Eigen::VectorXd xdot(x.size());
+  EXPECT_EQ(Allocations([&] {
+              for (int k = 0; k < 100; ++k) system->Derivative(1.0 + 1e-3 * k, x, xdot);
+            }),
+            0);
+  EXPECT_TRUE(xdot.allFinite());
+}
+
 INSTANTIATE_TEST_SUITE_P(
     EveryForm, CraneAllocation,
     ::testing::Values(Form{"rigid", {BoomForm::kRigid, 0, 0, ""}},
