@@ -48,7 +48,7 @@ struct BeamSpec {
   // The damping model; kStiffness (the default) uses the two keys above and nothing below.
   DampingModel damping_model = DampingModel::kStiffness;
   // kModal: zeta_1..zeta_r of the lowest r clamped modes (r >= 1, r <= n, each in [0, 1)), and
-  // the bound zeta_h in [0, 1) on the ratio of every higher mode r+1..n (docs/rfe-model.md sec. 11).
+  // the bound zeta_h in [0, 1) on the ratio of every higher mode r+1..n (docs/rfe-model.md sec. 12).
   std::vector<double> modal_damping_ratios;  // -
   double higher_mode_damping_ratio = 0.0;    // -
   // kRayleigh: two clamped modes i < j (1-based, j <= n) and their damping ratios, each in [0, 1);

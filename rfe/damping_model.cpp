@@ -1,4 +1,4 @@
-// The damping models of the boom's deformation (docs/rfe-model.md sec. 11): their coefficients
+// The damping models of the boom's deformation (docs/rfe-model.md sec. 12): their coefficients
 // from the clamped modes, and the non-diagonal damping torques of the full chain.
 #include "rfe/damping_model.h"
 

@@ -228,7 +228,7 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
   }
 
   // Damping d_k = beta c_k (docs/rfe-model.md sec. 2): beta given, or beta = 2 zeta_1 / omega_1;
-  // the modal and Rayleigh models add alpha M + W diag(delta) W^T (sec. 11, rfe/damping_model.h).
+  // the modal and Rayleigh models add alpha M + W diag(delta) W^T (sec. 12, rfe/damping_model.h).
   if (spec.damping_model == DampingModel::kStiffness) {
     if (spec.sde_damping_time) {
       model.beta_ = *spec.sde_damping_time;

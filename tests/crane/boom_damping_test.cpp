@@ -1,4 +1,4 @@
-// The damping models in the crane's boom bodies (crane/boom.h; docs/rfe-model.md sec. 11): the
+// The damping models in the crane's boom bodies (crane/boom.h; docs/rfe-model.md sec. 12): the
 // full form's linearised clamped boom, differentiated numerically through
 // PlanarBoomBody::PrescribedAccelerations, has the requested damping ratios; the modal form's
 // C_p is exactly diag(2 zeta_k omega_k); the modal form with every mode kept has the full form's

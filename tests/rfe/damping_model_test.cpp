@@ -1,4 +1,4 @@
-// The damping models of the boom's deformation (rfe/damping_model.h, docs/rfe-model.md sec. 11):
+// The damping models of the boom's deformation (rfe/damping_model.h, docs/rfe-model.md sec. 12):
 // the damping ratios of the linearised clamped chain, from the eigenvalues of its dense damped
 // state matrix built in this test from the torques the chain receives, against the requested
 // ratios and the bound; the stiffness default unchanged; energy balance and angular momentum of
@@ -118,7 +118,7 @@ TEST(DampingModel, ModalGivesTheRequestedRatiosAndBoundsEveryHigherMode) {
       EXPECT_LE(modes[k].zeta, kHigher + kRatioTolerance) << "mode " << k + 1;
       EXPECT_GT(modes[k].zeta, 0.0) << "mode " << k + 1;
     }
-    // The band's two ends carry the bound exactly (docs/rfe-model.md sec. 11), and its minimum
+    // The band's two ends carry the bound exactly (docs/rfe-model.md sec. 12), and its minimum
     // is zeta_h 2 sqrt(omega_a omega_b) / (omega_a + omega_b).
     const double wa = modes[ratios.size()].omega;
     const double wb = modes.back().omega;

@@ -587,7 +587,7 @@ const BadCase kBadCases[] = {
      nullptr, Loader::kBeam},
     {"BeamFileUnknownTable", "[bom]\n" RFEKIT_TEST_SECTION,
      "<string>:1:2: error: key 'bom'", "did you mean 'boom'?", Loader::kBeam},
-    // The damping models (docs/model-files.md [boom], docs/rfe-model.md sec. 11).
+    // The damping models (docs/model-files.md [boom], docs/rfe-model.md sec. 12).
     {"DampingModelMisspelt", "[boom]\ndamping_model = \"modall\"\n" RFEKIT_TEST_SECTION,
      "<string>:2:17: error: key 'boom.damping_model': expected one of \"stiffness\", \"modal\", "
      "\"rayleigh\", found \"modall\" (a string)",

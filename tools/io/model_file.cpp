@@ -417,7 +417,7 @@ toml::table Parse(std::string_view text, const std::string& source) {
   }
 }
 
-// damping_model and the keys of the chosen model (docs/model-files.md, docs/rfe-model.md sec. 11);
+// damping_model and the keys of the chosen model (docs/model-files.md, docs/rfe-model.md sec. 12);
 // a key of another model is an error, so that no setting is silently ignored.
 void ReadDampingModel(const TableView& boom, rfe::BeamSpec& spec) {
   const int model = boom.Choice("damping_model", 0, kDampingModels);
