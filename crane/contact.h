@@ -23,7 +23,7 @@ struct ContactForces {
   double friction = 0.0;  // N, horizontal
 };
 
-inline ContactForces EvaluateContact(const SurfaceContact& c, double surface,
+[[gnu::always_inline]] inline ContactForces EvaluateContact(const SurfaceContact& c, double surface,
                                      double surface_velocity, const Eigen::Vector2d& load,
                                      const Eigen::Vector2d& load_velocity) {
   ContactForces f;

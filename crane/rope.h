@@ -23,7 +23,7 @@ struct LinkState {
   Eigen::Vector2d force = Eigen::Vector2d::Zero();  // N, on the point (towards the anchor)
 };
 
-inline LinkState EvaluateLink(const TensionOnlyLink& link, const Eigen::Vector2d& point,
+[[gnu::always_inline]] inline LinkState EvaluateLink(const TensionOnlyLink& link, const Eigen::Vector2d& point,
                               const Eigen::Vector2d& velocity) {
   LinkState s;
   const Eigen::Vector2d d = link.anchor - point;
@@ -65,7 +65,7 @@ struct HoistRopeState {
 
 // Returns false when the rope is (almost) wound up: l_u <= min_unstretched. The drum's
 // departure point at `drum` moving with `drum_velocity` (a winch on a vessel's deck).
-inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& drum,
+[[gnu::always_inline]] inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& drum,
                               const Eigen::Vector2d& drum_velocity, const Eigen::Vector2d& sheave,
                               const Eigen::Vector2d& sheave_velocity, double alpha,
                               double alpha_dot, const Eigen::Vector2d& load,
@@ -95,7 +95,7 @@ inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& drum
 }
 
 // The same with the drum fixed at rope.drum.
-inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& sheave,
+[[gnu::always_inline]] inline bool EvaluateHoistRope(const HoistRope& rope, const Eigen::Vector2d& sheave,
                               const Eigen::Vector2d& sheave_velocity, double alpha,
                               double alpha_dot, const Eigen::Vector2d& load,
                               const Eigen::Vector2d& load_velocity, HoistRopeState* s) {

@@ -3,11 +3,14 @@
 // the drum turns under the drive, the load hangs on the rope or rests on the heaving deck.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <Eigen/Core>
 
+#include "crane/grid_sincos.h"
 #include "crane/onshore/onshore_model.h"
+#include "crane/reduced_boom.h"
 
 namespace rfekit::crane::onshore {
 namespace {
@@ -15,13 +18,15 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 
+constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
+
+// Body: the boom's concrete class (ReducedBoom<M>, whose calls then inline into the right-hand
+// side) or PlanarBoomBody (the full form, through its virtual interface).
+template <class Body>
 class OnshoreSystem final : public System {
  public:
-  explicit OnshoreSystem(const OnshoreModel& model)
-      : model_(&model),
-        p_(model.parts()),
-        boom_(MakePlanarBoomBody(model.Boom(), model.parts().g)),
-        nq_(model.CoordinateCount()) {}
+  OnshoreSystem(const OnshoreModel& model, std::unique_ptr<Body> boom)
+      : model_(&model), p_(model.parts()), boom_(std::move(boom)), nq_(model.CoordinateCount()) {}
 
   int StateSize() const override { return 2 * nq_; }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -32,12 +37,25 @@ class OnshoreSystem final : public System {
   void SetDrives(std::span<const optim::DriveFunction> drives) override {
     drives_ = drives;
     cursor_ = 0;
+    time_ = kNoTime;  // the drive's value at time_ is stale
+    cached_time_ = kNoTime;
   }
+  // The outputs of an accepted step are asked for at the point where RK4's next step starts:
+  // Outputs computes the derivative there too, and Derivative reuses it (one evaluation of five
+  // per step saved; the result is bit for bit the one Derivative computes).
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
+    if (t == cached_time_ && x == cached_x_) {
+      xdot = cached_xdot_;
+      return true;
+    }
     return Evaluate(t, x, xdot.data(), nullptr, nullptr);
   }
   bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
-    return Evaluate(t, x, nullptr, values.data(), nullptr);
+    cached_time_ = kNoTime;
+    if (!Evaluate(t, x, cached_xdot_.data(), values.data(), nullptr)) return false;
+    cached_time_ = t;
+    cached_x_ = x;
+    return true;
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
     Evaluate(t, x, nullptr, nullptr, values.data());
@@ -48,6 +66,20 @@ class OnshoreSystem final : public System {
   // deformation], x = [q, q'].
   bool Evaluate(double t, Eigen::Ref<const VectorXd> x, double* xdot, double* y, double* e) {
     const int nq = nq_;
+    // What depends on t alone (the deck's heave and the drive) is kept for the next call: RK4's
+    // two middle stages share their time, and so do a step's last stage and the outputs and
+    // first stage of the next step (two evaluations of it per step instead of five).
+    if (!(t == time_)) {
+      time_ = t;
+      // The deck's heave (15), y_d = mean + r_d sin(omega t + beta), as Heave computes it but
+      // with the sine and cosine from the nearest grid angle's (crane/grid_sincos.h).
+      const Heave& deck = p_.deck;
+      double sin_phase = 0.0, cos_phase = 1.0;
+      deck_sincos_.Evaluate(deck.frequency * t + deck.phase, &sin_phase, &cos_phase);
+      y_d_ = deck.mean + deck.amplitude * sin_phase;
+      y_d_dot_ = deck.amplitude * deck.frequency * cos_phase;
+      drive_ = drives_.empty() ? 0.0 : p_.drive_scale * drives_.front().Value(t, &cursor_);
+    }
     boom_->SetState(x[0], x[nq], x.data() + 4, x.data() + nq + 4);
     const Vector2d& r_T = boom_->TipPosition();
     const Vector2d& v_T = boom_->TipVelocity();
@@ -57,13 +89,12 @@ class OnshoreSystem final : public System {
     const LinkState luffing = EvaluateLink(p_.luffing, r_T, v_T);
     HoistRopeState rope;
     if (!EvaluateHoistRope(p_.hoist, r_T, v_T, x[1], x[nq + 1], r_N, v_N, &rope)) return false;
-    const double y_d = p_.deck.Position(t);
-    const double y_d_dot = p_.deck.Velocity(t);
+    const double y_d = y_d_;
+    const double y_d_dot = y_d_dot_;
     const ContactForces contact = EvaluateContact(p_.contact, y_d, y_d_dot, r_N, v_N);
     const Vector2d F_tip = luffing.force + rope.force_on_sheave;
     const Vector2d F_load = Vector2d(contact.friction, contact.normal) + rope.force_on_load;
-    const double drive =
-        drives_.empty() ? 0.0 : p_.drive_scale * drives_.front().Value(t, &cursor_);
+    const double drive = drive_;
     const double alpha_ddot = p_.winch.Acceleration(drive, rope.tension, x[nq + 1]);
 
     if (y != nullptr) {
@@ -121,7 +152,8 @@ class OnshoreSystem final : public System {
       e[kContact] = 0.5 * p_.contact.stiffness * delta * delta;
     }
     if (xdot == nullptr) return true;
-    Eigen::Map<VectorXd>(xdot, nq) = x.segment(nq, nq);
+    const double* rates = x.data() + nq;
+    for (int i = 0; i < nq; ++i) xdot[i] = rates[i];
     xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
     xdot[nq + 1] = alpha_ddot;
     xdot[nq + 2] = F_load.x() / p_.m_N;
@@ -131,16 +163,39 @@ class OnshoreSystem final : public System {
 
   const OnshoreModel* model_;
   const OnshoreModel::Parts& p_;
-  std::unique_ptr<PlanarBoomBody> boom_;
+  std::unique_ptr<Body> boom_;
   int nq_;
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;  // interval search hint of the drive function
+  // The values at time_ of what depends on t alone: the deck (m, m/s) and the drive (SI).
+  double time_ = kNoTime, y_d_ = 0.0, y_d_dot_ = 0.0, drive_ = 0.0;
+  GridSinCos deck_sincos_;
+  // The state of the last Outputs call and the derivative there.
+  double cached_time_ = kNoTime;
+  VectorXd cached_x_ = VectorXd::Zero(2 * nq_), cached_xdot_ = VectorXd::Zero(2 * nq_);
 };
 
 }  // namespace
 
 std::unique_ptr<System> OnshoreModel::MakeSystem() const {
-  return std::make_unique<OnshoreSystem>(*this);
+  const double g = parts_.g;
+  const auto reduced = [&]<int M>() -> std::unique_ptr<System> {
+    return std::make_unique<OnshoreSystem<ReducedBoom<M>>>(
+        *this, std::make_unique<ReducedBoom<M>>(boom_, g));
+  };
+  if (boom_.form != BoomForm::kFull) {
+    switch (boom_.basis.modes) {
+      case 0: return reduced.operator()<0>();
+      case 1: return reduced.operator()<1>();
+      case 2: return reduced.operator()<2>();
+      case 3: return reduced.operator()<3>();
+      case 4: return reduced.operator()<4>();
+      case 5: return reduced.operator()<5>();
+      case 6: return reduced.operator()<6>();
+      default: break;
+    }
+  }
+  return std::make_unique<OnshoreSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom_, g));
 }
 
 }  // namespace rfekit::crane::onshore

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -162,6 +163,53 @@ TEST(Study, SimulateTakesTheDriveFilesVariant) {
   EXPECT_EQ(summary["variant"], "acceleration");
   EXPECT_EQ(summary["options"]["variant"], "acceleration");
   fs::remove_all(dir);
+}
+
+// The stages of Solve (the main case with its replay, and the rigid-boom optimisation) run at
+// once with threads >= 2 (issue 13): the decisions and objectives must be those of the serial
+// order bit for bit — RunCase is a pure function of its inputs. Named Study.* so that the tsan
+// preset checks the concurrent path for data races.
+TEST(Study, ConcurrentStagesGiveTheSerialResults) {
+  const io::LoadedModel file = io::LoadModel(kShortLift);
+  StudyOptions options;
+  options.max_evaluations = 30;
+  int progress_calls = 0;
+  std::set<std::string> stages;
+  options.progress = [&](const std::string& stage, int, double) {
+    ++progress_calls;  // a data race here (tsan) if the calls were not serialised
+    stages.insert(stage);
+  };
+  StudySummary serial, concurrent;
+  options.threads = 1;
+  Solve(options, Study{file.crane.get(), std::nullopt}, &serial);
+  ASSERT_TRUE(serial.ok) << serial.message;
+  const int serial_calls = progress_calls;
+  const std::set<std::string> serial_stages = stages;
+  progress_calls = 0;
+  stages.clear();
+  options.threads = 2;
+  Solve(options, Study{file.crane.get(), std::nullopt}, &concurrent);
+  ASSERT_TRUE(concurrent.ok) << concurrent.message;
+  EXPECT_EQ(progress_calls, serial_calls);
+  EXPECT_EQ(stages, serial_stages);
+  EXPECT_EQ(concurrent.options.threads, 2);  // the options as asked, not the stages' shares
+  const auto same_run = [](const StudyRun& a, const StudyRun& b) {
+    ASSERT_EQ(a.name, b.name);
+    ASSERT_EQ(a.decision.size(), b.decision.size()) << a.name;
+    for (Eigen::Index i = 0; i < a.decision.size(); ++i) EXPECT_EQ(a.decision[i], b.decision[i]) << a.name;
+    EXPECT_EQ(a.result.objective, b.result.objective) << a.name;
+    EXPECT_EQ(a.result.steps, b.result.steps) << a.name;
+    EXPECT_EQ(a.trajectory.rows(), b.trajectory.rows()) << a.name;
+  };
+  same_run(serial.main.initial, concurrent.main.initial);
+  same_run(serial.main.optimal, concurrent.main.optimal);
+  same_run(serial.main.verification, concurrent.main.verification);
+  ASSERT_FALSE(serial.rigid_optimal.name.empty());
+  same_run(serial.rigid_optimal, concurrent.rigid_optimal);
+  EXPECT_EQ(serial.main.optimisation.total_evaluations, concurrent.main.optimisation.total_evaluations);
+  EXPECT_EQ(serial.rigid_optimisation.total_evaluations, concurrent.rigid_optimisation.total_evaluations);
+  EXPECT_EQ(serial.main.relative_difference, concurrent.main.relative_difference);
+  EXPECT_EQ(serial.failed_checks.size(), concurrent.failed_checks.size());
 }
 
 TEST(Study, OptionsAreValidated) {

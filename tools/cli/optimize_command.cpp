@@ -2,6 +2,7 @@
 // replay the optimum on the full RFE model (docs/optimisation.md). With no MODEL it runs the study
 // of the built-in default model: the README's main job.
 #include <chrono>
+#include <map>
 #include <cstdio>
 
 #include "optim/minimizer_registry.h"
@@ -104,18 +105,16 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   // merit is the penalised objective the optimiser minimises (the objective itself once every
   // constraint holds; docs/optimisation.md).
   const int budget = study.max_evaluations * study.starts;
-  std::string stage_name;
-  auto stage_start = std::chrono::steady_clock::now();
+  // Each stage's start (with --threads >= 2 the study runs its stages at once and their
+  // progress calls interleave; each line names its stage and estimates its own time left).
+  std::map<std::string, std::chrono::steady_clock::time_point> stage_starts;
   study.progress = [&](const std::string& stage, int evaluations, double best) {
     const auto now = std::chrono::steady_clock::now();
     if (evaluations < 0) {  // a stage without evaluations: the replay on the full model
       progress.Update(stage + " ...", true);
       return;
     }
-    if (stage != stage_name) {
-      stage_name = stage;
-      stage_start = now;
-    }
+    const auto stage_start = stage_starts.try_emplace(stage, now).first->second;
     const double elapsed = std::chrono::duration<double>(now - stage_start).count();
     char eta[48] = "";
     if (evaluations > 0 && evaluations < budget && elapsed > 0.5) {

@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 
 #include "optim/minimizer_registry.h"
+#include "optim/thread_pool.h"
 
 namespace rfekit::study {
 namespace {
@@ -272,21 +274,58 @@ void Solve(const StudyOptions& requested, const Study& study, StudySummary* summ
   s.variant = study.crane->ResolveVariant(options.variant);
   s.drive_channels = study.crane->Drives(s.variant);
 
-  s.main = RunCase(study, options, /*record_trajectories=*/true);
+  // The stages: the main case (the optimisation on the reduced model and its replay on the full
+  // one) and, for a modal reduced model, the optimisation on the rigid boom (the paper's curve II).
+  // They are independent — RunCase is a pure function of its inputs — so with threads >= 2 they
+  // run at once, each on its share of the threads, and give what the serial order gives.
+  const bool rigid_stage = options.boom != crane::BoomForm::kRigid && options.optimise_rigid_too;
+  StudyOptions main_options = options, rigid = options;
+  rigid.boom = crane::BoomForm::kRigid;
+  rigid.verify = false;
+  const bool concurrent = rigid_stage && options.threads >= 2;
+  std::mutex progress_mutex;
+  if (concurrent) {
+    main_options.threads = (options.threads + 1) / 2;
+    rigid.threads = options.threads / 2;
+    if (options.progress) {
+      // StudyOptions::progress is called serialised: the two stages share one callback.
+      const auto serialised = [&progress_mutex, callback = options.progress](
+                                  const std::string& stage, int evaluations, double best) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        callback(stage, evaluations, best);
+      };
+      main_options.progress = serialised;
+      rigid.progress = serialised;
+    }
+  }
+  CaseResult rigid_case;
+  bool rigid_ran = false;
+  if (concurrent) {
+    optim::ThreadPool pool(2);
+    pool.ParallelFor(2, [&](int index, int /*worker*/) {
+      if (index == 0) {
+        s.main = RunCase(study, main_options, /*record_trajectories=*/true);
+      } else {
+        rigid_case = RunCase(study, rigid, /*record_trajectories=*/true);
+      }
+    });
+    rigid_ran = true;
+  } else {
+    s.main = RunCase(study, main_options, /*record_trajectories=*/true);
+  }
   s.ok = s.main.ok;
   s.stopped = s.main.stopped;
   s.message = s.main.message;
   if (s.main.optimal.name.empty() || s.stopped) {
-    // Nothing to compare with on the rigid boom.
+    // Nothing to compare with on the rigid boom (a rigid case run at the same time is dropped,
+    // as the serial order would not have run it).
   } else if (options.boom == crane::BoomForm::kRigid) {
     s.rigid_optimisation = s.main.optimisation;
     s.rigid_optimal = s.main.optimal;
     s.rigid_optimal.name = "rigid_optimal";
-  } else if (options.optimise_rigid_too) {
-    StudyOptions rigid = options;
-    rigid.boom = crane::BoomForm::kRigid;
-    rigid.verify = false;
-    CaseResult c = RunCase(study, rigid, /*record_trajectories=*/true);
+  } else if (rigid_stage) {
+    if (!rigid_ran) rigid_case = RunCase(study, rigid, /*record_trajectories=*/true);
+    CaseResult& c = rigid_case;
     if (c.stopped) {
       s.ok = false;
       s.stopped = true;

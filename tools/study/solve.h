@@ -41,7 +41,9 @@ struct StudyOptions {
   std::string method;
   int starts = 1;                // multi-start runs, >= 1 (start 0 is the initial drive)
   std::uint64_t seed = 1;        // of the multi-start points
-  int threads = 1;               // worker threads, >= 1 (results do not depend on it)
+  // worker threads, >= 1 (results do not depend on it). Solve with >= 2 runs its independent
+  // stages (the main case, the rigid-boom optimisation) at once, each on half of them.
+  int threads = 1;
   int max_evaluations = 0;       // per start, >= 1; 0 = the crane's suggestion, else 600
   double step_tolerance = 1e-3;  // relative step at which a pattern search stops, (0, 1)
   double initial_step = 0.1;     // initial step as a fraction of each variable's range, (0, 1]
@@ -52,7 +54,8 @@ struct StudyOptions {
   double verify_tolerance = kDefaultVerifyTolerance;
   bool optimise_rigid_too = true;  // Solve: also optimise on m = 0 (the paper's curve II)
   ProblemOptions problem;          // penalty weight, integrator of the candidates
-  // Progress (called serialised): stage name, evaluations so far, best penalised value; a stage
+  // Progress (called serialised, also when Solve runs stages at once: then the calls of the
+  // stages interleave, each naming its stage): stage name, evaluations so far, best penalised value; a stage
   // without evaluations (the replay on the full model) is announced once with evaluations -1.
   std::function<void(const std::string& stage, int evaluations, double best)> progress;
   // Cancellation (Ctrl-C in the Python API): when it reads true, the simulation in flight ends
