@@ -45,8 +45,27 @@ class VesselMotion {
   };
   // Two sine-cosine pairs: of w t (the phases are rotated in) and of theta.
   State At(double t) const {
+    const double wt = frequency_ * t;
+    return FromPhase(std::cos(wt), std::sin(wt), [](double theta, double* c, double* s) {
+      *c = std::cos(theta);
+      *s = std::sin(theta);
+    });
+  }
+  // The same with the sines and cosines from two crane::GridSinCos (crane/grid_sincos.h), one
+  // for w t and one for theta (each angle changes little from call to call).
+  template <class Grid>
+  State At(double t, Grid* wt_grid, Grid* theta_grid) const {
+    double c = 1.0, n = 0.0;
+    wt_grid->Evaluate(frequency_ * t, &n, &c);
+    return FromPhase(c, n, [theta_grid](double theta, double* ct, double* st) {
+      theta_grid->Evaluate(theta, st, ct);
+    });
+  }
+
+ private:
+  template <class SinCos>
+  State FromPhase(double c, double n, SinCos&& theta_sincos) const {
     State s;
-    const double c = std::cos(frequency_ * t), n = std::sin(frequency_ * t);
     const double sin_a = n * cos_heave_ + c * sin_heave_, cos_a = c * cos_heave_ - n * sin_heave_;
     const double sin_b = n * cos_pitch_ + c * sin_pitch_, cos_b = c * cos_pitch_ - n * sin_pitch_;
     const double w2 = frequency_ * frequency_;
@@ -56,12 +75,10 @@ class VesselMotion {
     s.theta = pitch_amplitude_ * sin_b;
     s.theta_dot = pitch_amplitude_ * frequency_ * cos_b;
     s.theta_ddot = -pitch_amplitude_ * w2 * sin_b;
-    s.cos_theta = std::cos(s.theta);
-    s.sin_theta = std::sin(s.theta);
+    theta_sincos(s.theta, &s.cos_theta, &s.sin_theta);
     return s;
   }
 
- private:
   double heave_amplitude_ = 0.0, pitch_amplitude_ = 0.0, frequency_ = 0.0;
   double cos_heave_ = 1.0, sin_heave_ = 0.0, cos_pitch_ = 1.0, sin_pitch_ = 0.0;
 };

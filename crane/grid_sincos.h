@@ -42,8 +42,20 @@ class GridSinCos {
     const double d2 = delta * delta;
     const double sin_d_m_d = -(d2 * delta) * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0));
     const double cos_d_m1 = -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0));
-    *u = u_k_ + (n_k_ * delta + (u_k_ * cos_d_m1 + n_k_ * sin_d_m_d));
-    if (n != nullptr) *n = n_k_ + (m_k_ * delta + (n_k_ * cos_d_m1 + m_k_ * sin_d_m_d));
+    // One operation per statement: Eigen then inlines each (a nested expression was compiled
+    // into an out-of-line assignment loop).
+    Eigen::Vector2d small = u_k_ * cos_d_m1;
+    small += n_k_ * sin_d_m_d;
+    Eigen::Vector2d first = n_k_ * delta;
+    first += small;
+    *u = u_k_ + first;
+    if (n != nullptr) {
+      Eigen::Vector2d small_n = n_k_ * cos_d_m1;
+      small_n += m_k_ * sin_d_m_d;
+      Eigen::Vector2d first_n = m_k_ * delta;
+      first_n += small_n;
+      *n = n_k_ + first_n;
+    }
   }
   // sin and cos of `angle` as scalars.
   [[gnu::always_inline]] void Evaluate(double angle, double* sin_out, double* cos_out) {

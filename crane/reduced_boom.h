@@ -30,6 +30,7 @@ class ReducedBoom final : public PlanarBoomBody {
   ReducedBoom(const BoomModel& model, double gravity)
       : PlanarBoomBody(model.basis.modes), basis_(&model.basis), g_(gravity) {
     const modal::ModalBasis& b = model.basis;
+    gravity_ = Vector2d(0.0, -gravity);
     m_ = b.modes;
     L_ = b.length;
     J_O_ = b.J_O;
@@ -100,8 +101,9 @@ class ReducedBoom final : public PlanarBoomBody {
 
   // The angle prescribed: p'' = r_p - h theta''; the drive's moment closes the theta equation
   // (J_O + p.p) theta'' + h.p'' = r_theta + M.
-  double PrescribedAccelerations(double theta_ddot, const Vector2d& tip_force,
-                                 double* q_ddot) override {
+  [[gnu::always_inline]] double PrescribedAccelerations(double theta_ddot,
+                                                        const Vector2d& tip_force,
+                                                        double* q_ddot) override {
     const Eigen::Map<const Vec> p(q_, m_);
     const double r_theta = GeneralisedForces(tip_force);
     Eigen::Map<Vec> p_ddot(q_ddot, m_);
@@ -152,10 +154,12 @@ class ReducedBoom final : public PlanarBoomBody {
   // field f = g - a_foot acts on every mass: returns r_theta and fills r_p_,
   //   r_theta = -2 theta' p.p' + f . d(first moment)/dtheta + F . dr_T/dtheta,
   //   r_p     = theta'^2 p - Omega^2 p - C_p p' + (f . e_n) d + (F . e_n) psi_T.
-  double GeneralisedForces(const Vector2d& tip_force) {
+  [[gnu::always_inline]] double GeneralisedForces(const Vector2d& tip_force) {
     const Eigen::Map<const Vec> p(q_, m_);
     const Eigen::Map<const Vec> p_dot(q_dot_, m_);
-    const Vector2d f = Vector2d(0.0, -g_) - (moving_base_ ? base_.acceleration : Vector2d::Zero());
+    // gravity_ kept as a vector: (0, -g) built here from scalars would be read back as a vector
+    // right after two scalar stores (a store-forwarding stall).
+    const Vector2d f = moving_base_ ? Vector2d(gravity_ - base_.acceleration) : gravity_;
     const double dp = d_.dot(p);
     const double field_theta = f.x() * (-sn_ * S_1_ - cs_ * dp) + f.y() * (cs_ * S_1_ - sn_ * dp);
     r_p_.noalias() = -(C_ * p_dot);
@@ -166,6 +170,7 @@ class ReducedBoom final : public PlanarBoomBody {
 
   const modal::ModalBasis* basis_;
   double g_;
+  Vector2d gravity_ = Vector2d::Zero();  // m/s^2, (0, -g)
   int m_ = 0;
   double L_ = 0.0, J_O_ = 0.0, S_1_ = 0.0, hh_ = 0.0, h_psi_ = 0.0, mass_ = 0.0;
   Vec h_, d_, psi_, omega2_, r_p_;

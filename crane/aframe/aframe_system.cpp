@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 
 #include "crane/aframe/aframe_model.h"
+#include "crane/grid_sincos.h"
+#include "crane/reduced_boom.h"
 
 namespace rfekit::crane::aframe {
 namespace {
@@ -17,12 +19,15 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::VectorXd;
 
+// Body: the boom's concrete class (ReducedBoom<M>, whose calls then inline into the right-hand
+// side) or PlanarBoomBody (the full form, through its virtual interface).
+template <class Body>
 class AFrameSystem final : public System {
  public:
-  explicit AFrameSystem(const AFrameModel& model)
+  AFrameSystem(const AFrameModel& model, std::unique_ptr<Body> boom)
       : model_(&model),
         p_(model.parts()),
-        boom_(MakePlanarBoomBody(model.Boom(), model.parts().g)),
+        boom_(std::move(boom)),
         nq_(model.CoordinateCount()),
         n_def_(model.Boom().DeformationCount()) {}
 
@@ -34,6 +39,7 @@ class AFrameSystem final : public System {
   void SetDrives(std::span<const optim::DriveFunction> drives) override {
     drives_ = drives;
     cached_time_ = std::numeric_limits<double>::quiet_NaN();
+    vessel_time_ = std::numeric_limits<double>::quiet_NaN();  // drive_ is stale
   }
 
   // With free initial rates the drives set gamma'(0) and alpha'(0), and the load starts with the
@@ -49,6 +55,7 @@ class AFrameSystem final : public System {
     const PointMotion hinge = VesselPoint(v, p_.hinge);
     const PointMotion drum = VesselPoint(v, p_.drum);
     boom_->SetBase({hinge.position, hinge.velocity, hinge.acceleration});
+    vessel_time_ = std::numeric_limits<double>::quiet_NaN();  // the base above is t = 0's
     boom_->SetState(FrameAngle(v.theta, x[0]), v.theta_dot - gamma_rate, x.data() + 4,
                     x.data() + nq_ + 4);
     const Vector2d& sheave = boom_->TipPosition();
@@ -93,20 +100,23 @@ class AFrameSystem final : public System {
     // next step's first stage share their times.
     if (t != vessel_time_) {
       vessel_time_ = t;
-      vessel_ = p_.vessel.At(t);
+      vessel_ = p_.vessel.At(t, &wt_sincos_, &pitch_sincos_);
       hinge_ = VesselPoint(vessel_, p_.hinge);
       drum_ = VesselPoint(vessel_, p_.drum);
+      // The boom keeps its base: set once per time, apart from the reads of the right-hand side
+      // (a vector read right after the copy's scalar stores would stall).
+      boom_->SetBase({hinge_.position, hinge_.velocity, hinge_.acceleration});
+      drive_[0] = Drive(0, t);  // the drives depend on t alone too
+      drive_[1] = Drive(1, t);
     }
     const VesselMotion::State& v = vessel_;
-    const PointMotion& hinge = hinge_;
     const PointMotion& drum = drum_;
-    const double gamma_ddot = Drive(0, t);
-    const double alpha_ddot = Drive(1, t);
+    const double gamma_ddot = drive_[0];
+    const double alpha_ddot = drive_[1];
     // The A-frame's frame angle (from the crane's x axis) and its rates.
     const double theta = FrameAngle(v.theta, x[0]);
     const double theta_dot = v.theta_dot - x[nq];
     const double theta_ddot = v.theta_ddot - gamma_ddot;
-    boom_->SetBase({hinge.position, hinge.velocity, hinge.acceleration});
     boom_->SetState(theta, theta_dot, x.data() + 4, x.data() + nq + 4);
     const Vector2d& r_S = boom_->TipPosition();
     const Vector2d& v_S = boom_->TipVelocity();
@@ -177,11 +187,13 @@ class AFrameSystem final : public System {
 
   const AFrameModel* model_;
   const AFrameModel::Parts& p_;
-  std::unique_ptr<PlanarBoomBody> boom_;
+  std::unique_ptr<Body> boom_;
   int nq_, n_def_;
   std::span<const optim::DriveFunction> drives_;
   mutable int cursor_[4] = {0, 0, 0, 0};  // interval search hints of the drive functions
   double vessel_time_ = std::numeric_limits<double>::quiet_NaN();  // of the cached kinematics
+  double drive_[2] = {0.0, 0.0};  // gamma'' and alpha'' (rad/s^2) at vessel_time_
+  GridSinCos wt_sincos_, pitch_sincos_;  // of w t and of the pitch angle (crane/grid_sincos.h)
   double cached_time_ = std::numeric_limits<double>::quiet_NaN();  // of the last Outputs
   VectorXd cached_x_ = VectorXd::Zero(2 * nq_), cached_xdot_ = VectorXd::Zero(2 * nq_);
   VesselMotion::State vessel_;
@@ -192,7 +204,25 @@ class AFrameSystem final : public System {
 }  // namespace
 
 std::unique_ptr<System> AFrameModel::MakeSystem() const {
-  return std::make_unique<AFrameSystem>(*this);
+  const BoomModel& boom = Boom();
+  const double g = parts().g;
+  const auto reduced = [&]<int M>() -> std::unique_ptr<System> {
+    return std::make_unique<AFrameSystem<ReducedBoom<M>>>(*this,
+                                                          std::make_unique<ReducedBoom<M>>(boom, g));
+  };
+  if (boom.form != BoomForm::kFull) {
+    switch (boom.basis.modes) {
+      case 0: return reduced.operator()<0>();
+      case 1: return reduced.operator()<1>();
+      case 2: return reduced.operator()<2>();
+      case 3: return reduced.operator()<3>();
+      case 4: return reduced.operator()<4>();
+      case 5: return reduced.operator()<5>();
+      case 6: return reduced.operator()<6>();
+      default: break;
+    }
+  }
+  return std::make_unique<AFrameSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom, g));
 }
 
 }  // namespace rfekit::crane::aframe

@@ -3,8 +3,10 @@
 // the drum turns under the drive, the load hangs on the rope or rests on the heaving deck.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -26,7 +28,11 @@ template <class Body>
 class OnshoreSystem final : public System {
  public:
   OnshoreSystem(const OnshoreModel& model, std::unique_ptr<Body> boom)
-      : model_(&model), p_(model.parts()), boom_(std::move(boom)), nq_(model.CoordinateCount()) {}
+      : model_(&model),
+        p_(model.parts()),
+        boom_(std::move(boom)),
+        nq_(model.CoordinateCount()),
+        inv_m_N_(1.0 / model.parts().m_N) {}
 
   int StateSize() const override { return 2 * nq_; }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -44,8 +50,9 @@ class OnshoreSystem final : public System {
   // Outputs computes the derivative there too, and Derivative reuses it (one evaluation of five
   // per step saved; the result is bit for bit the one Derivative computes).
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
-    if (t == cached_time_ && x == cached_x_) {
-      xdot = cached_xdot_;
+    if (t == cached_time_ &&
+        std::memcmp(x.data(), cached_x_.data(), sizeof(double) * static_cast<size_t>(2 * nq_)) == 0) {
+      std::memcpy(xdot.data(), cached_xdot_.data(), sizeof(double) * static_cast<size_t>(2 * nq_));
       return true;
     }
     return Evaluate(t, x, xdot.data(), nullptr, nullptr);
@@ -71,13 +78,20 @@ class OnshoreSystem final : public System {
     // first stage of the next step (two evaluations of it per step instead of five).
     if (!(t == time_)) {
       time_ = t;
-      // The deck's heave (15), y_d = mean + r_d sin(omega t + beta), as Heave computes it but
-      // with the sine and cosine from the nearest grid angle's (crane/grid_sincos.h).
+      // The deck's heave (15), y_d = mean + r_d sin(omega t + beta). The reduced forms take the
+      // sine and cosine from the nearest grid angle's (crane/grid_sincos.h); the full form keeps
+      // libm's, so that CVODE's adaptive steps, which a change in the last bit can move, stay
+      // those of the reference.
       const Heave& deck = p_.deck;
-      double sin_phase = 0.0, cos_phase = 1.0;
-      deck_sincos_.Evaluate(deck.frequency * t + deck.phase, &sin_phase, &cos_phase);
-      y_d_ = deck.mean + deck.amplitude * sin_phase;
-      y_d_dot_ = deck.amplitude * deck.frequency * cos_phase;
+      if constexpr (std::is_same_v<Body, PlanarBoomBody>) {
+        y_d_ = deck.Position(t);
+        y_d_dot_ = deck.Velocity(t);
+      } else {
+        double sin_phase = 0.0, cos_phase = 1.0;
+        deck_sincos_.Evaluate(deck.frequency * t + deck.phase, &sin_phase, &cos_phase);
+        y_d_ = deck.mean + deck.amplitude * sin_phase;
+        y_d_dot_ = deck.amplitude * deck.frequency * cos_phase;
+      }
       drive_ = drives_.empty() ? 0.0 : p_.drive_scale * drives_.front().Value(t, &cursor_);
     }
     boom_->SetState(x[0], x[nq], x.data() + 4, x.data() + nq + 4);
@@ -156,8 +170,8 @@ class OnshoreSystem final : public System {
     for (int i = 0; i < nq; ++i) xdot[i] = rates[i];
     xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
     xdot[nq + 1] = alpha_ddot;
-    xdot[nq + 2] = F_load.x() / p_.m_N;
-    xdot[nq + 3] = F_load.y() / p_.m_N - p_.g;
+    xdot[nq + 2] = F_load.x() * inv_m_N_;
+    xdot[nq + 3] = F_load.y() * inv_m_N_ - p_.g;
     return true;
   }
 
@@ -165,6 +179,7 @@ class OnshoreSystem final : public System {
   const OnshoreModel::Parts& p_;
   std::unique_ptr<Body> boom_;
   int nq_;
+  double inv_m_N_;  // 1/kg: a multiplication instead of a division per right-hand side
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;  // interval search hint of the drive function
   // The values at time_ of what depends on t alone: the deck (m, m/s) and the drive (SI).
