@@ -80,6 +80,51 @@ TEST(BenchCommand, JsonContract) {
   EXPECT_EQ(rk4, 1);
   EXPECT_TRUE(j["machine"].is_object());
   EXPECT_TRUE(j.contains("provenance"));
+  // The reduced RK4 runs against their floor (rhs evaluations x rhs_ns), issue 13.
+  ASSERT_EQ(j["reduced_floor"].size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const auto& f = j["reduced_floor"][i];
+    EXPECT_EQ(f["name"], names[i]);
+    EXPECT_EQ(f["rhs_evaluations"], j["models"][i]["rhs_evaluations"]);
+    EXPECT_NEAR(f["floor_seconds"].get<double>(),
+                1e-9 * f["rhs_ns"].get<double>() * f["rhs_evaluations"].get<double>(),
+                1e-12 * f["floor_seconds"].get<double>());
+    EXPECT_GT(f["floor_ratio"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(j["reduced_targets"]["model"], "modal-3");
+  std::filesystem::remove_all(dir);
+}
+
+// --reduced-only times the rigid and modal-3 models alone; --reference writes the m = 3 model's
+// constants for benchmarks/python_reference_lift.py.
+TEST(BenchCommand, ReducedOnlyAndReferenceConstants) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rfekit_bench_ref_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto json_path = dir / "bench.json";
+  const auto ref_path = dir / "reference.json";
+  const auto r = RunRfekit("bench --reduced-only --no-same-integrator --repeat 1 --rhs-loops 1 "
+                           "--quiet --json '" + json_path.string() + "' --reference '" +
+                           ref_path.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(std::ifstream(json_path));
+  ASSERT_EQ(j["models"].size(), 2u);
+  EXPECT_EQ(j["models"][1]["name"], "modal-3");
+  EXPECT_TRUE(j["options"]["reduced_only"].get<bool>());
+  const auto ref = nlohmann::json::parse(std::ifstream(ref_path));
+  EXPECT_EQ(ref["model"], "modal-3");
+  EXPECT_EQ(ref["boom"]["omega"].size(), 3u);
+  EXPECT_EQ(ref["boom"]["damping"].size(), 3u);
+  EXPECT_EQ(ref["initial_state"].size(), 14u);  // [phi, alpha, x_N, y_N, p_1..p_3] and rates
+  EXPECT_EQ(ref["drive"]["interpolation"], "piecewise_linear");
+  EXPECT_EQ(ref["drive"]["times"].size(), ref["drive"]["values"].size());
+  EXPECT_EQ(ref["t_B"].get<double>(), 9.0);
+  // Another crane kind has no reference script.
+  const auto aframe = RunRfekit("bench '" + std::string(RFEKIT_SOURCE_DIR) +
+                                "/examples/aframe.toml' --reduced-only --quiet --reference '" +
+                                ref_path.string() + "'");
+  EXPECT_EQ(aframe.exit_code, 2) << aframe.output;
+  EXPECT_THAT(aframe.output, ::testing::HasSubstr("only the onshore crane"));
   std::filesystem::remove_all(dir);
 }
 

@@ -23,6 +23,9 @@ int RunBenchCommand(const std::vector<std::string>& args) {
             "skip the same-integrator comparison (CVODE for all, the full model with RK4)")
       .Text("sweep", "also time the full model (CVODE) at these element counts, e.g. 10,20,50,100,200,500")
       .Text("plot", "with --sweep: log-log PNG of cost against the element count")
+      .Flag("reduced-only", "time the rigid and modal-3 models only (no full model)")
+      .Text("reference", "write the m = 3 onshore model's constants to FILE (for "
+                         "benchmarks/python_reference_lift.py)")
       .Flag("quiet", "no progress on stderr");
   const auto parsed = ParseCommandLine("bench", "[MODEL] [options]", options, args,
                                        "rfekit bench --json bench.json --sweep 20,50,100");
@@ -31,6 +34,7 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   bench.repeat = parsed.Integer("repeat", 1, 1000);
   bench.rhs_loops = parsed.Integer("rhs-loops", 1, 1000);
   bench.same_integrator = !parsed.Flag("no-same-integrator");
+  bench.reduced_only = parsed.Flag("reduced-only");
   const bool quiet = parsed.Flag("quiet");
   std::vector<int> sweep;
   if (parsed.Has("sweep")) {
@@ -56,11 +60,20 @@ int RunBenchCommand(const std::vector<std::string>& args) {
 
   const io::LoadedModel file = LoadCommandModel(parsed);
   bench.variant = ParseVariant(*file.crane, parsed.Text("variant"));
-  for (const char* option : {"json", "plot"}) {
+  for (const char* option : {"json", "plot", "reference"}) {
     if (parsed.Has(option) && parsed.Text(option) != "-") {
       const std::filesystem::path folder = std::filesystem::path(parsed.Text(option)).parent_path();
       CheckOutputFolder(option, folder.empty() ? "." : folder);
     }
+  }
+  if (parsed.Has("reference")) {
+    nlohmann::json reference;
+    try {
+      reference = io::OnshoreReferenceJson(*file.crane, bench.variant);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    io::WriteJsonAtomically(parsed.Text("reference"), reference);
   }
   ProgressLine progress(quiet);
   bench.progress = [&](const std::string& text) { progress.Update(text, true); };
@@ -77,6 +90,7 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   j["options"] = {{"repeat", bench.repeat},
                   {"rhs_loops", bench.rhs_loops},
                   {"same_integrator", bench.same_integrator},
+                  {"reduced_only", bench.reduced_only},
                   {"variant", bench.variant},
                   {"elements", file.crane->Boom() != nullptr ? file.crane->Boom()->elements : 0}};
   j["machine"] = io::Provenance()["machine"];

@@ -151,6 +151,7 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
   crane::SimulationOptions cvode;
   cvode.integrator = crane::IntegratorKind::kCvode;
   for (const Case& c : cases) {
+    if (options.reduced_only && c.form == crane::BoomForm::kFull) continue;
     say(std::string("bench: building ") + c.name);
     const auto model = crane.Build(FormOptions(c.form, c.elements, result.variant));
     const crane::DriveProblem problem = crane.Problem(*model);
@@ -183,8 +184,27 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
           TimeModel(c.name, *model, problem.criteria, drives, rk4, 1, rhs_ns, rhs_wall_ns));
     }
   }
+  result.floor = ReducedFloor(result.models);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
+}
+
+std::vector<FloorEntry> ReducedFloor(const std::vector<BenchEntry>& models) {
+  std::vector<FloorEntry> floor;
+  for (const BenchEntry& e : models) {
+    if (e.integrator != "rk4" || !e.ok || e.steps <= 0) continue;
+    FloorEntry f;
+    f.name = e.name;
+    f.rhs_ns = e.rhs_ns;
+    f.run_seconds = e.run_seconds;
+    f.steps = e.steps;
+    f.rhs_evaluations = e.rhs_evaluations;
+    f.floor_seconds = 1e-9 * e.rhs_ns * static_cast<double>(e.rhs_evaluations);
+    f.floor_ratio = f.floor_seconds > 0.0 ? e.run_seconds / f.floor_seconds : 0.0;
+    f.overhead_ns_per_step = 1e9 * (e.run_seconds - f.floor_seconds) / static_cast<double>(e.steps);
+    floor.push_back(f);
+  }
+  return floor;
 }
 
 double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y) {

@@ -54,6 +54,7 @@ struct BenchOptions {
   int repeat = 3;            // runs per model for run_seconds (median), >= 1
   int rhs_loops = 7;         // timing loops for rhs_ns (median), >= 1
   bool same_integrator = true;  // also time every model with CVODE, and `full` with RK4
+  bool reduced_only = false;    // time the rigid and modal-3 models only (no full model)
   // s, largest simulated time of the RK4 run of the full model at its stability-limited step;
   // when the run is longer it stops here and run_seconds is for this horizon (field `t_end` says
   // so; `seconds_per_simulated_second` compares the runs). Keeps `rfekit bench` short: the step
@@ -93,6 +94,23 @@ struct SweepPoint {
   bool ok = false;
 };
 
+// A reduced model's RK4 run against its physical floor (issue 13): the run's right-hand-side
+// evaluations (4 per RK4 step) at the cost of one evaluation each, rhs_evaluations * rhs_ns.
+// What the run costs beyond it (the observer, the functionals, the integrator's vector
+// operations) is floor_ratio - 1.
+struct FloorEntry {
+  std::string name;            // "rigid", "modal-3"
+  double rhs_ns = 0.0;         // ns, CPU time of one evaluation (BenchEntry::rhs_ns)
+  double run_seconds = 0.0;    // s, CPU time of the run (BenchEntry::run_seconds)
+  std::int64_t steps = 0;
+  std::int64_t rhs_evaluations = 0;
+  double floor_seconds = 0.0;  // s, rhs_evaluations * rhs_ns
+  double floor_ratio = 0.0;    // -, run_seconds / floor_seconds
+  double overhead_ns_per_step = 0.0;  // ns, (run_seconds - floor_seconds) / steps
+};
+// The floor entries of the RK4 runs among `models`.
+std::vector<FloorEntry> ReducedFloor(const std::vector<BenchEntry>& models);
+
 // Least-squares slope of log(y) against log(x): the exponent p of y ~ x^p.
 double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y);
 
@@ -101,6 +119,7 @@ struct BenchResult {
   std::vector<BenchEntry> models;           // headline: each with the integrator it needs
   std::vector<BenchEntry> same_integrator;  // CVODE for all, and the full model with RK4
   std::vector<SweepPoint> sweep;            // RunElementSweep
+  std::vector<FloorEntry> floor;            // the RK4 runs of `models` against their floor
   double wall_seconds = 0.0;
 };
 
