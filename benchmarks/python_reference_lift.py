@@ -200,7 +200,7 @@ def main():
         times.append(time.process_time() - start)
     python_seconds = sorted(times)[len(times) // 2]
     rfekit_omega = entry["objective"]
-    rfekit_seconds = entry["run_seconds"]
+    rfekit_seconds = entry["lift_seconds"]
     relative = abs(omega - rfekit_omega) / abs(rfekit_omega)
     print(f"model: {reference['model']}, RK4 at {reference['dt']} s over "
           f"[{reference['t_A']}, {reference['t_B']}] s, the initial torque drive")
