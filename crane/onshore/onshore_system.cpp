@@ -26,6 +26,10 @@ constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
 // side) or PlanarBoomBody (the full form, through its virtual interface).
 template <class Body>
 class OnshoreSystem final : public System {
+  // RK4 (the reduced forms) asks for the derivative where the outputs were just computed; CVODE
+  // (the full form) does not, and there the copy would only cost.
+  static constexpr bool kFuseOutputs = !std::is_same_v<Body, PlanarBoomBody>;
+
  public:
   OnshoreSystem(const OnshoreModel& model, std::unique_ptr<Body> boom)
       : model_(&model),
@@ -50,7 +54,7 @@ class OnshoreSystem final : public System {
   // Outputs computes the derivative there too, and Derivative reuses it (one evaluation of five
   // per step saved; the result is bit for bit the one Derivative computes).
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
-    if (t == cached_time_ &&
+    if (kFuseOutputs && t == cached_time_ &&
         std::memcmp(x.data(), cached_x_.data(), sizeof(double) * static_cast<size_t>(2 * nq_)) == 0) {
       std::memcpy(xdot.data(), cached_xdot_.data(), sizeof(double) * static_cast<size_t>(2 * nq_));
       return true;
@@ -58,6 +62,7 @@ class OnshoreSystem final : public System {
     return Evaluate(t, x, xdot.data(), nullptr, nullptr);
   }
   bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
+    if constexpr (!kFuseOutputs) return Evaluate(t, x, nullptr, values.data(), nullptr);
     cached_time_ = kNoTime;
     if (!Evaluate(t, x, cached_xdot_.data(), values.data(), nullptr)) return false;
     cached_time_ = t;
@@ -170,8 +175,13 @@ class OnshoreSystem final : public System {
     for (int i = 0; i < nq; ++i) xdot[i] = rates[i];
     xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
     xdot[nq + 1] = alpha_ddot;
-    xdot[nq + 2] = F_load.x() * inv_m_N_;
-    xdot[nq + 3] = F_load.y() * inv_m_N_ - p_.g;
+    if constexpr (kFuseOutputs) {  // the reduced forms: a multiplication
+      xdot[nq + 2] = F_load.x() * inv_m_N_;
+      xdot[nq + 3] = F_load.y() * inv_m_N_ - p_.g;
+    } else {  // the full form: bit for bit the reference's (CVODE's steps move with the last bit)
+      xdot[nq + 2] = F_load.x() / p_.m_N;
+      xdot[nq + 3] = F_load.y() / p_.m_N - p_.g;
+    }
     return true;
   }
 
