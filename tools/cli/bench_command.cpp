@@ -28,6 +28,9 @@ CommandSpec BenchSpec() {
             "CVODE's linear solver for the full model: krylov (the O(n) Newton block, default) "
             "or dense (the O(n^3) reference)",
             "krylov")
+      .Flag("reduced-only", "time the rigid and modal-3 models only (no full model)")
+      .Text("reference", "write the m = 3 onshore model's constants to FILE (for "
+                         "benchmarks/python_reference_lift.py)")
       .Flag("quiet", "no progress on stderr");
   return spec;
 }
@@ -40,6 +43,7 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   bench.repeat = parsed.Integer("repeat", 1, 1000);
   bench.rhs_loops = parsed.Integer("rhs-loops", 1, 1000);
   bench.same_integrator = !parsed.Flag("no-same-integrator");
+  bench.reduced_only = parsed.Flag("reduced-only");
   const bool quiet = parsed.Flag("quiet");
   const std::string solver = parsed.Text("cvode-solver");
   if (solver != "krylov" && solver != "dense") {
@@ -71,11 +75,20 @@ int RunBenchCommand(const std::vector<std::string>& args) {
 
   const io::LoadedModel file = LoadCommandModel(parsed);
   bench.variant = ParseVariant(*file.crane, parsed.Text("variant"));
-  for (const char* option : {"json", "plot"}) {
+  for (const char* option : {"json", "plot", "reference"}) {
     if (parsed.Has(option) && parsed.Text(option) != "-") {
       const std::filesystem::path folder = std::filesystem::path(parsed.Text(option)).parent_path();
       CheckOutputFolder(option, folder.empty() ? "." : folder);
     }
+  }
+  if (parsed.Has("reference")) {
+    nlohmann::json reference;
+    try {
+      reference = io::OnshoreReferenceJson(*file.crane, bench.variant);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    io::WriteJsonAtomically(parsed.Text("reference"), reference);
   }
   ProgressLine progress(quiet);
   bench.progress = [&](const std::string& text) { progress.Update(text, true); };
@@ -92,6 +105,7 @@ int RunBenchCommand(const std::vector<std::string>& args) {
   j["options"] = {{"repeat", bench.repeat},
                   {"rhs_loops", bench.rhs_loops},
                   {"same_integrator", bench.same_integrator},
+                  {"reduced_only", bench.reduced_only},
                   {"variant", bench.variant},
                   {"cvode_solver", solver},
                   {"elements", file.crane->Boom() != nullptr ? file.crane->Boom()->elements : 0}};
