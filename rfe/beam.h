@@ -27,7 +27,7 @@ struct PointMass {
   double inertia = 0.0;   // kg m^2, moment of inertia about its own centre (luffing plane), >= 0
 };
 
-// How the sde damping is built (docs/rfe-model.md sec. 2 and 11). Every model damps the
+// How the sde damping is built (docs/rfe-model.md sec. 2 and 12). Every model damps the
 // deformation only (the sde rates phi_1'..phi_n'), never the frame's rigid rotation.
 enum class DampingModel {
   kStiffness,  // d_k = beta c_k (damping_ratio or sde_damping_time): mode k gets beta omega_k / 2

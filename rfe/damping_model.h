@@ -1,5 +1,5 @@
 #pragma once
-// The damping of the boom's deformation (docs/rfe-model.md sec. 2 and 11), beyond the diagonal
+// The damping of the boom's deformation (docs/rfe-model.md sec. 2 and 12), beyond the diagonal
 // sde dampers d_k = beta c_k of rfe::SpringDampingElement. In the clamped joint coordinates
 // phi_1..phi_n (M the clamped mass matrix, K = diag(c_k)) the damping matrix is
 //
