@@ -109,16 +109,21 @@ namespace {
 constexpr std::string_view kPercent = "%";
 constexpr std::string_view kPercentStandIn = "\xEE\x80\x80";
 
-std::string Swap(std::string text, std::string_view from, std::string_view to) {
-  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
-    text.replace(at, from.size(), to);
+std::string Swap(std::string_view text, std::string_view from, std::string_view to) {
+  std::string out;
+  out.reserve(text.size());
+  size_t start = 0;
+  for (size_t at = text.find(from); at != std::string_view::npos; at = text.find(from, start)) {
+    out.append(text.substr(start, at - start)).append(to);
+    start = at + from.size();
   }
-  return text;
+  out.append(text.substr(start));
+  return out;
 }
 
 void RestorePercent(po::variables_map& vm) {
   for (auto& [name, variable] : vm) {
-    boost::any& value = const_cast<po::variable_value&>(variable).value();
+    boost::any& value = variable.value();
     if (auto* text = boost::any_cast<std::string>(&value)) {
       *text = Swap(*text, kPercentStandIn, kPercent);
     } else if (auto* list = boost::any_cast<std::vector<std::string>>(&value)) {
