@@ -1,5 +1,6 @@
 #include "crane/crane_definition.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -62,6 +63,11 @@ DriveProblem CraneDefinition::Problem(const CraneModel& model) const {
 
 std::vector<PlausibilityNote> CraneDefinition::Plausibility() const {
   return Boom() != nullptr ? BoomPlausibility(*Boom(), 9.81) : std::vector<PlausibilityNote>{};
+}
+
+bool CraneDefinition::HasForm(BoomForm form) const {
+  const std::vector<BoomForm> forms = Forms();
+  return std::find(forms.begin(), forms.end(), form) != forms.end();
 }
 
 std::string CraneDefinition::ResolveVariant(std::string_view variant) const {

@@ -115,6 +115,13 @@ class CraneDefinition {
   virtual ChannelTable Drives(std::string_view variant) const = 0;
   // Times the kind names, for model-file windows ("t_A", "t_B", ...).
   virtual std::vector<NamedTime> Times() const = 0;
+  // The boom forms Build can make (default: rigid, modal and full). A study optimises on the
+  // first reduced form the kind has when the user names none, and verifies on the full form only
+  // when the kind has it.
+  virtual std::vector<BoomForm> Forms() const {
+    return {BoomForm::kRigid, BoomForm::kModal, BoomForm::kFull};
+  }
+  bool HasForm(BoomForm form) const;
   // The RFE boom (for `rfekit modes` and reduction studies); null for kinds without one.
   virtual const rfe::BeamSpec* Boom() const = 0;
 

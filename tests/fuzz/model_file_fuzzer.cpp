@@ -13,6 +13,7 @@
 
 #include "crane/aframe/aframe_crane.h"
 #include "crane/onshore/onshore_crane.h"
+#include "crane/telescopic/telescopic_crane.h"
 #include "tools/io/input_error.h"
 #include "tools/io/model_file.h"
 
@@ -67,6 +68,25 @@ void CheckAFrame(const rfekit::crane::aframe::AFrameParams& p) {
   Check(p.integration.output_dt >= p.integration.dt);
 }
 
+// The telescopic crane: the checked parameters, and the rigid model they build (cheap: no boom
+// discretisation) starts from a finite state with a finite derivative.
+void CheckTelescopic(const rfekit::crane::telescopic::TelescopicCrane& crane) {
+  const rfekit::crane::telescopic::TelescopicParams& p = crane.Params();
+  Check(std::isfinite(p.BoomLength()) && p.BoomLength() > 0.0);
+  Check(p.slewing.foot.allFinite() && std::isfinite(p.slewing.target));
+  Check(p.motion.t_R > 0.0 && p.motion.t_R < p.motion.t_H && p.motion.t_H < p.motion.T);
+  Check(p.motion.observation > 0.0 && p.motion.n1 >= 1 && p.motion.n2 >= 1);
+  Check(p.integration.dt > 0.0 && p.integration.dt <= p.motion.T);
+  Check(p.integration.output_dt >= p.integration.dt);
+  Check(std::isfinite(p.load.mass) && p.load.mass > 0.0 && p.rope.EA > 0.0 && p.rope.length > 0.0);
+  rfekit::crane::ModelOptions rigid;
+  rigid.form = rfekit::crane::BoomForm::kRigid;
+  const auto model = crane.Build(rigid);
+  const auto system = model->MakeSystem();
+  Eigen::VectorXd x = model->InitialState(), xdot(x.size());
+  Check(x.allFinite() && system->Derivative(0.0, x, xdot) && xdot.allFinite());
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -82,6 +102,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                    dynamic_cast<const rfekit::crane::aframe::AFrameCrane*>(m.crane.get())) {
       Check(aframe->Kind() == "aframe");
       CheckAFrame(aframe->Params());
+    } else if (const auto* telescopic =
+                   dynamic_cast<const rfekit::crane::telescopic::TelescopicCrane*>(m.crane.get())) {
+      Check(telescopic->Kind() == "telescopic");
+      CheckTelescopic(*telescopic);
     } else {
       Check(false);  // a kind this harness does not know: add its invariants here
     }

@@ -168,6 +168,17 @@ const BadFile kBadFiles[] = {
     {"aframe_onshore_table.toml", "5:2", "deck", "a known top-level table", "an unknown key"},
     {"aframe_objective_onshore_channel.toml", "7:11", "objective.channel",
      "an output channel of the aframe crane", "\"elongation_ratio\""},
+    // Telescopic model files ([crane] kind = "telescopic"): its keys and the boom's overlaps.
+    {"telescopic_foot_two_numbers.toml", "6:8", "slewing.foot",
+     "a point [x, y, z] of three numbers (m) in the upper structure's frame", "2 numbers"},
+    {"telescopic_braking_before_start_up_ends.toml", "7:7", "motion.t_H", "0 < t_R < t_H < T",
+     "t_R = 4, t_H = 3, T = 12 s"},
+    {"telescopic_target_beyond_two_turns.toml", "6:10", "slewing.target",
+     "a number in [-720, 720] (degrees)", "1000.0"},
+    {"telescopic_first_section_overlap.toml", "10:11", "boom.section[0].overlap",
+     "0 for the first section (it starts at the boom's foot)", "1 m"},
+    {"telescopic_overlap_whole_section.toml", "15:11", "boom.section[1].overlap",
+     "less than this section's length and the previous one's, 6 m", "6 m"},
     // Drive CSV files (run with the built-in model: the torque variant, whose drive channel is
     // `torque` (a single channel's column may be called `value`), over the lift [0, 9] s).
     {"drive_empty.csv", "1:1", "", "a header 't,torque' and at least 2 rows", "no header"},

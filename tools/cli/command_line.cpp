@@ -219,8 +219,13 @@ std::string ParseVariant(const crane::CraneDefinition& crane, const std::string&
 crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::CraneDefinition& crane,
                               bool allow_full) {
   crane::ModelOptions o;
-  const std::string boom = parsed.Text("boom");
+  std::string boom = parsed.Text("boom");
   const int modes = parsed.vm_["modes"].as<int>();
+  // A kind without the modal form (the telescopic crane, for now) runs on its first form when
+  // the user names none.
+  if (!parsed.Given("boom") && !parsed.Given("modes") && !crane.HasForm(crane::BoomForm::kModal)) {
+    boom = crane::ToString(crane.Forms().front());
+  }
   if (boom == "rigid") {
     o.form = crane::BoomForm::kRigid;
     if (parsed.Given("modes") && modes != 0) {
@@ -237,6 +242,14 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
     throw UsageError(allow_full ? "--boom must be rigid, modal or full, got '" + boom + "'"
                                 : "--boom must be rigid or modal (the full model is used for the "
                                   "verification), got '" + boom + "'");
+  }
+  if (!crane.HasForm(o.form)) {
+    std::string forms;
+    for (const crane::BoomForm f : crane.Forms()) forms += std::string(forms.empty() ? "" : ", ") + crane::ToString(f);
+    throw UsageError("the " + std::string(crane.Kind()) + " crane is built on the " + forms +
+                     " boom only, got --boom " + crane::ToString(o.form) +
+                     (o.form == crane::BoomForm::kModal ? " (--modes " + std::to_string(o.modes) + ")" : "") +
+                     ": its other forms are not built yet");
   }
   if (parsed.Has("elements")) o.elements = parsed.Integer("elements", 1, 100000);
   if (o.form == crane::BoomForm::kModal && crane.Boom() != nullptr) {

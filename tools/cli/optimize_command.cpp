@@ -155,10 +155,14 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
                   result.rigid_optimisation.total_evaluations);
     }
     std::printf(")\n");
-    std::printf("replay on %s: %s %.4f, relative difference %.3f %%, constraints %s\n",
-                m.verification.model.c_str(), name.c_str(), m.verification.result.objective,
-                100.0 * m.relative_difference,
-                m.verification.result.feasible ? "satisfied" : "VIOLATED");
+    if (m.verification_skipped.empty()) {
+      std::printf("replay on %s: %s %.4f, relative difference %.3f %%, constraints %s\n",
+                  m.verification.model.c_str(), name.c_str(), m.verification.result.objective,
+                  100.0 * m.relative_difference,
+                  m.verification.result.feasible ? "satisfied" : "VIOLATED");
+    } else {
+      std::printf("no replay on the full model: %s\n", m.verification_skipped.c_str());
+    }
     std::printf("wall time %.2f s; outputs in %s (report.html, summary.json)\n", result.wall_seconds,
                 out.string().c_str());
   }

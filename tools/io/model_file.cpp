@@ -1,5 +1,6 @@
 #include "tools/io/model_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -41,7 +42,7 @@ const std::vector<std::vector<std::string>> kDampingModelKeys = {
     {"modal_damping_ratios", "higher_mode_damping_ratio"},
     {"rayleigh_modes", "rayleigh_damping_ratios"}};
 const std::vector<std::string> kSectionKeys = {"length", "EI", "EI_lateral", "GJ",
-                                               "EA", "mass_per_length", "elements"};
+                                               "EA", "mass_per_length", "elements", "overlap"};
 const std::vector<std::string> kPointMassKeys = {"position", "mass", "inertia"};
 const std::vector<std::string> kObjectiveKeys = {"functional", "channel", "window", "at"};
 const std::vector<std::string> kConstraintKeys = {"name",  "functional", "channel", "window",
@@ -524,6 +525,21 @@ rfe::BeamSpec ReadBoom(const TableView& boom) {
     section.EA = s.OptionalReal("EA", Rule::Positive("N"));
     section.mass_per_length = s.RequiredReal("mass_per_length", Rule::NonNegative("kg/m"));
     section.elements = s.Integer("elements", 0, 1, "segments of this section", kMaxElements);
+    // A telescopic section reaches this far back into the previous one: less than both lengths.
+    section.overlap = s.Real("overlap", 0.0, Rule::NonNegative("m"));
+    if (section.overlap > 0.0) {
+      if (i == 0) {
+        s.FailAt("overlap", "0 for the first section (it starts at the boom's foot)",
+                 FormatNumber(section.overlap) + " m");
+      }
+      const double shorter = std::min(section.length, spec.sections.back().length);
+      if (!(section.overlap < shorter)) {
+        s.FailAt("overlap",
+                 "less than this section's length and the previous one's, " +
+                     FormatNumber(shorter) + " m",
+                 FormatNumber(section.overlap) + " m");
+      }
+    }
     spec.sections.push_back(section);
   }
   {

@@ -427,6 +427,10 @@ nlohmann::json StudySummaryJson(const study::StudySummary& s, const RunProvenanc
                        {"integrator", m.verification.result.integrator},
                        {"steps", m.verification.result.steps},
                        {"wall_seconds", m.verify_seconds}};
+  if (!m.verification_skipped.empty()) {
+    j["verification"]["skipped"] = m.verification_skipped;
+    j["verification"]["constraints_satisfied"] = nullptr;  // nothing was replayed
+  }
   j["reduced_model"] = {{"name", m.optimal.model},
                         {"dof", m.reduced_dof},
                         {"frequencies_hz", m.reduced_frequencies_hz}};
@@ -462,17 +466,22 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   if (!s.rigid_optimal.name.empty()) {
     WriteFileAtomically(out / "rigid_optimal.csv", TrajectoryCsv(s.rigid_optimal.trajectory));
   }
-  WriteFileAtomically(out / "verification.csv", TrajectoryCsv(m.verification.trajectory));
+  const bool verified = m.verification_skipped.empty();
+  if (verified) {
+    WriteFileAtomically(out / "verification.csv", TrajectoryCsv(m.verification.trajectory));
+  }
   WriteFileAtomically(out / "drive.csv",
                       DriveCsvOf(m.parameterisation, m.optimal.decision, s.kind, s.variant));
 
   // Figures: the drives, the objective's channel, and the kind's own (paper Fig. 4/7 and 5/8
   // for the onshore crane). The replay on the full model is drawn dashed over curve III.
-  const std::vector<const study::StudyRun*> runs = {&m.initial, &s.rigid_optimal, &m.optimal,
-                                                    &m.verification};
+  // A study on the rigid boom has its optimum as curve II too: drawn and listed once.
+  const study::StudyRun none;
+  const study::StudyRun* rigid = s.options.boom == crane::BoomForm::kRigid ? &none : &s.rigid_optimal;
+  const std::vector<const study::StudyRun*> runs = {&m.initial, rigid, &m.optimal, &m.verification};
   const optim::DriveParameterisation& p = m.parameterisation;
   const std::vector<Figure> figures =
-      FiguresOf(crane, criteria, p, runs, {&m.initial, &s.rigid_optimal, &m.optimal}, m.optimal,
+      FiguresOf(crane, criteria, p, runs, {&m.initial, rigid, &m.optimal}, m.optimal,
                 /*drive_caption=*/": initial and optimised");
   for (const auto& f : figures) {
     std::string error;
@@ -486,18 +495,23 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   report.title = "rfekit study: " + crane.Title();
   report.subtitle = "model: " + provenance.model + "; " + s.kind + " crane, " + s.variant +
                     " variant; optimised on " + m.optimal.model + " with " + s.options.method +
-                    ", verified on " + m.verification.model;
+                    (verified ? ", verified on " + m.verification.model
+                              : "; not replayed on a full model (" + m.verification_skipped + ")");
   report.warnings = CheckWarnings(s.failed_checks);
   report.sections.push_back(ProblemSection(crane));
   {
     ReportSection section;
     section.title = "Result";
-    section.text = std::string(s.failed_checks.empty()
-                                   ? "The drive was optimised on the reduced model and replayed "
-                                     "on the full RFE model (the two-model approach); every "
-                                     "check passed. "
-                                   : "The best drive the optimiser found FAILS the checks listed "
-                                     "at the top of this page: do not use it as an optimum. ") +
+    section.text = std::string(!s.failed_checks.empty()
+                                   ? "The best drive the optimiser found FAILS the checks listed "
+                                     "at the top of this page: do not use it as an optimum. "
+                                   : verified
+                                         ? "The drive was optimised on the reduced model and "
+                                           "replayed on the full RFE model (the two-model "
+                                           "approach); every check passed. "
+                                         : "The drive was optimised on " + m.optimal.model +
+                                               " and NOT replayed on a full RFE model: " +
+                                               m.verification_skipped + ". ") +
                    criteria.objective_name + ": " + criteria.objective_description + ".";
     ReportTable t;
     t.header = {"run", "model", criteria.objective_name, "feasible"};
@@ -522,11 +536,18 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
                m.verification.result.ok && m.verification.result.feasible ? "yes" : "no"},
               {criteria.objective_name + " optimal / initial",
                Fixed(m.optimal.result.objective / m.initial.result.objective)}};
+    if (!verified) {
+      v.rows = {{"replay on the full model", "none: " + m.verification_skipped},
+                {criteria.objective_name + " optimal / initial",
+                 Fixed(m.optimal.result.objective / m.initial.result.objective)}};
+    }
     section.tables.push_back(v);
     section.tables.push_back(
         ConstraintTable("Constraints at the optimum (reduced model)", m.optimal.result.constraints));
-    section.tables.push_back(ConstraintTable("Constraints replayed on the full model",
-                                             m.verification.result.constraints));
+    if (verified) {
+      section.tables.push_back(ConstraintTable("Constraints replayed on the full model",
+                                               m.verification.result.constraints));
+    }
     for (int k = 0; k < p.ChannelCount(); ++k) {
       ReportTable d;
       d.caption = "Nodal values of " + p.channel(k).name + " (" + p.channel(k).unit + ")";

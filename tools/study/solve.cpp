@@ -148,6 +148,7 @@ StudyOptions ResolveStudyOptions(const Study& study, const StudyOptions& options
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   if (study.crane == nullptr) throw std::invalid_argument("Study: no crane definition");
   StudyOptions r = options;
+  if (!study.crane->HasForm(crane::BoomForm::kFull)) r.verify = false;
   if (r.method.empty() || r.max_evaluations == 0) {
     const crane::CraneDefinition& definition = *study.crane;
     const std::unique_ptr<crane::CraneModel> model =
@@ -229,6 +230,13 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
   r.optimise_seconds = SecondsSince(optimise_start);
 
   r.relative_difference = std::numeric_limits<double>::quiet_NaN();
+  if (!options.verify) {
+    r.verification_skipped =
+        definition.HasForm(crane::BoomForm::kFull)
+            ? "not asked for"
+            : "the " + std::string(definition.Kind()) +
+                  " crane has no full RFE model yet: the optimum is not replayed on one";
+  }
   if (options.verify) {
     // The two-model approach: replay the optimum on the full RFE model.
     const auto verify_start = std::chrono::steady_clock::now();

@@ -96,6 +96,9 @@ struct CaseResult {
   StudyRun initial;       // the start drive on the reduced model
   StudyRun optimal;       // the optimum on the reduced model
   StudyRun verification;  // the optimum replayed on the full model (options.verify)
+  // Why there is no replay (empty when there is one): the options asked for none, or the kind
+  // has no full model (crane::CraneDefinition::Forms).
+  std::string verification_skipped;
   optim::MultiStartSummary optimisation;
   std::vector<std::string> variable_names;
   int reduced_dof = 0, full_dof = 0, full_elements = 0;
@@ -106,7 +109,7 @@ struct CaseResult {
 
 // `options` with the crane's suggestions filled in where it leaves them open: the method ("")
 // and the evaluation budget (0) from the reduced model's crane::DriveProblem, else cobyla and
-// 600. Throws std::invalid_argument as RunCase.
+// 600; verify off for a kind without the full form. Throws std::invalid_argument as RunCase.
 StudyOptions ResolveStudyOptions(const Study& study, const StudyOptions& options);
 
 // Runs one case (with ResolveStudyOptions). Throws std::invalid_argument for invalid options or a start drive of the wrong

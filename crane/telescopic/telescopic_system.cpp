@@ -1,0 +1,144 @@
+// The right-hand side of the telescopic crane on the rigid boom (docs/telescopic-crane.md): the
+// prescribed slew moves the tip sheave on a circle; the load swings on the elastic rope below it.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "crane/telescopic/telescopic_model.h"
+
+namespace rfekit::crane::telescopic {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
+
+class TelescopicSystem final : public System {
+ public:
+  explicit TelescopicSystem(const TelescopicModel& model)
+      : model_(&model),
+        tip0_(TipAtZero(model.Params())),
+        equilibrium_(model.EquilibriumAt(model.Params().slewing.target)),
+        k_(model.RopeStiffness()),
+        b_(model.Params().rope.damping_time * model.RopeStiffness()),
+        m_(model.Params().load.mass),
+        inv_m_(1.0 / model.Params().load.mass),
+        g_(model.Params().gravity),
+        c_a_(model.Params().load.air_damping),
+        l_u_(model.Params().rope.length),
+        t_end_(model.Params().motion.T),
+        energy_zero_(model.EquilibriumEnergy()) {}
+
+  int StateSize() const override { return 6; }
+  std::string StateName(int i) const override { return model_->StateName(i); }
+  void StartState(Eigen::Ref<VectorXd> x) override { x = model_->InitialState(); }
+  void SetDrives(std::span<const optim::DriveFunction> drives) override {
+    drives_ = drives;
+    cursor_ = 0;
+    time_ = kNoTime;
+  }
+  bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
+    Evaluate(t, x, xdot.data(), nullptr, nullptr);
+    return true;
+  }
+  bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
+    Evaluate(t, x, nullptr, values.data(), nullptr);
+    return true;
+  }
+  void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
+    Evaluate(t, x, nullptr, nullptr, values.data());
+  }
+
+ private:
+  // The slew at t: psi'' from the drive on [0, T] and zero after T; psi' and psi its exact
+  // integrals from rest at psi = 0 (psi and psi' continue linearly after T). Kept for the next
+  // call at the same t (RK4's middle stages share their time).
+  void Slew(double t) {
+    if (t == time_) return;
+    time_ = t;
+    if (drives_.empty()) {
+      psi_ = psi_dot_ = psi_ddot_ = 0.0;
+    } else {
+      const optim::DriveFunction& f = drives_.front();
+      const double t_in = std::min(t, t_end_);
+      const double rate = f.Integral(t_in, &cursor_);
+      psi_ = f.DoubleIntegral(t_in, &cursor_) + rate * (t - t_in);
+      psi_dot_ = rate;
+      psi_ddot_ = t <= t_end_ ? f.Value(t, &cursor_) : 0.0;
+    }
+    const double c = std::cos(psi_), s = std::sin(psi_);
+    // r_T = R_z(psi) r_T(0), v_T = psi' e_z x r_T (tip0_ has y = 0 in {U}).
+    tip_ = Vector3d(c * tip0_.x() - s * tip0_.y(), s * tip0_.x() + c * tip0_.y(), tip0_.z());
+    tip_velocity_ = psi_dot_ * Vector3d(-tip_.y(), tip_.x(), 0.0);
+  }
+
+  // Computes what is asked for (null pointers: not asked for).
+  void Evaluate(double t, Eigen::Ref<const VectorXd> x, double* xdot, double* y, double* e) {
+    Slew(t);
+    const Vector3d r(x[0], x[1], x[2]);
+    const Vector3d v(x[3], x[4], x[5]);
+    // The rope from the sheave T to the load N: tension-only, elastic, damped.
+    const Vector3d d = r - tip_;
+    const double l = d.norm();
+    const Vector3d u = d / l;  // e_TN
+    const double dl = l - l_u_;
+    const double dl_dot = u.dot(v - tip_velocity_);
+    const double S = dl > 0.0 ? std::max(0.0, k_ * dl + b_ * dl_dot) : 0.0;
+    if (xdot != nullptr) {
+      xdot[0] = v.x();
+      xdot[1] = v.y();
+      xdot[2] = v.z();
+      const Vector3d a = (-S * u - c_a_ * v) * inv_m_;
+      xdot[3] = a.x();
+      xdot[4] = a.y();
+      xdot[5] = a.z() - g_;
+    }
+    if (y == nullptr && e == nullptr) return;
+    const double strain = dl > 0.0 ? 0.5 * k_ * dl * dl : 0.0;
+    const double kinetic = 0.5 * m_ * v.squaredNorm();
+    const double gravity = m_ * g_ * r.z();
+    if (e != nullptr) {
+      e[kKinetic] = kinetic;
+      e[kGravity] = gravity;
+      e[kRope] = strain;
+    }
+    if (y == nullptr) return;
+    y[kPsi] = psi_;
+    y[kPsiDot] = psi_dot_;
+    y[kPsiDdot] = psi_ddot_;
+    for (int i = 0; i < 3; ++i) {
+      y[kXN + i] = r[i];
+      y[kXNDot + i] = v[i];
+      y[kXT + i] = tip_[i];
+    }
+    y[kSway] = std::hypot(r.x() - equilibrium_.x(), r.y() - equilibrium_.y());
+    y[kSwing] = std::hypot(d.x(), d.y());
+    y[kRopeForce] = S;
+    y[kRopeElongation] = dl;
+    y[kResidualEnergy] = kinetic + gravity + strain - energy_zero_;
+    // d/dt (kinetic + gravity + strain) = sheave power - dissipation (docs/telescopic-crane.md).
+    y[kSheavePower] = -S * u.dot(tip_velocity_);
+    y[kDissipation] = (dl > 0.0 ? (S - k_ * dl) * dl_dot : 0.0) + c_a_ * v.squaredNorm();
+    y[kTipLateral] = 0.0;
+  }
+
+  const TelescopicModel* model_;
+  Vector3d tip0_, equilibrium_;
+  double k_, b_, m_, inv_m_, g_, c_a_, l_u_, t_end_, energy_zero_;
+  std::span<const optim::DriveFunction> drives_;
+  int cursor_ = 0;
+  // The slew at time_ (rad, rad/s, rad/s^2) and the tip there (m, m/s).
+  double time_ = kNoTime, psi_ = 0.0, psi_dot_ = 0.0, psi_ddot_ = 0.0;
+  Vector3d tip_ = Vector3d::Zero(), tip_velocity_ = Vector3d::Zero();
+};
+
+}  // namespace
+
+std::unique_ptr<System> TelescopicModel::MakeSystem() const {
+  return std::make_unique<TelescopicSystem>(*this);
+}
+
+}  // namespace rfekit::crane::telescopic
