@@ -9,7 +9,14 @@
 
 namespace rfekit::rfe {
 
-// One prismatic section of the beam, listed from the foot outwards.
+// Steel, for the default rotary inertia of a section (BeamSection::polar_inertia_per_length).
+inline constexpr double kSteelDensity = 7850.0;  // kg/m^3
+inline constexpr double kSteelModulus = 2.1e11;  // Pa
+
+// One prismatic section of the beam, listed from the foot outwards. A telescopic boom lists its
+// sections with their overlaps: section s starts `overlap` metres before the end of section s-1,
+// and in the overlap both sections' stiffnesses and masses add (rfe/beam_profile.h,
+// docs/rfe-model.md sec. 13).
 struct BeamSection {
   double length = 0.0;                // m, > 0
   double EI = 0.0;                    // N m^2, bending stiffness in the luffing plane, > 0
@@ -18,6 +25,14 @@ struct BeamSection {
   std::optional<double> EA;           // N, axial stiffness; axial flexibility is off when absent
   double mass_per_length = 0.0;       // kg/m, >= 0
   int elements = 0;                   // segments of this section; 0 = its share of BeamSpec::elements
+  // m, >= 0: how far this section reaches back into the previous one; 0 for the first section,
+  // else less than both this section's and the previous section's length.
+  double overlap = 0.0;
+  // kg m, >= 0: rho J_0, the mass moment of inertia per length about the beam axis (torsion in
+  // spatial models). When absent the spatial model takes the steel estimate
+  // rho J_0 = (kSteelDensity / kSteelModulus) (EI + EI_lateral), exact for a steel section since
+  // rho I = (rho / E) E I and J_0 = I_y + I_z.
+  std::optional<double> polar_inertia_per_length;
 };
 
 // A point mass attached rigidly to the beam axis (e.g. the tip sheave and boom head).
@@ -56,10 +71,13 @@ struct BeamSpec {
   std::array<int, 2> rayleigh_modes = {1, 2};                 // -
   std::array<double, 2> rayleigh_damping_ratios = {0.0, 0.0};  // -
 
+  // m, the extended length: sum(length) - sum(overlap), accumulated as the end of each section
+  // (its start = the previous end - overlap), the same arithmetic as rfe::BeamProfile, so that
+  // without overlaps it is the plain sum of the lengths bit for bit.
   double Length() const {
-    double l = 0.0;
-    for (const auto& s : sections) l += s.length;
-    return l;
+    double end = 0.0;
+    for (const auto& s : sections) end = (end - s.overlap) + s.length;
+    return end;
   }
 };
 

@@ -29,6 +29,44 @@ void RequireNonNegative(const std::string& field, double v) {
   if (!(v >= 0.0) || !std::isfinite(v)) Fail(field, ">= 0", v);
 }
 
+// Section s reaches `overlap` back into section s-1 (docs/rfe-model.md sec. 13): the first starts
+// at the foot, and an overlap shorter than both sections keeps every start and every end
+// increasing outwards (each section sticks out of the previous one).
+void ValidateOverlap(const BeamSpec& spec, size_t s) {
+  const BeamSection& sec = spec.sections[s];
+  const std::string field = "boom.section[" + std::to_string(s) + "].overlap";
+  RequireNonNegative(field, sec.overlap);
+  if (s == 0) {
+    if (sec.overlap != 0.0) Fail(field, "0 (the first section starts at the foot)", sec.overlap);
+    return;
+  }
+  const double previous = spec.sections[s - 1].length;
+  if (!(sec.overlap < sec.length && sec.overlap < previous)) {
+    throw std::invalid_argument(field + " = " + Num(sec.overlap) +
+                                " m must be less than the section's length " + Num(sec.length) +
+                                " m and the previous section's " + Num(previous) + " m");
+  }
+}
+
+// With overlaps the segments are shared among the profile's intervals, several of which belong
+// to two sections, so a count of one section's own has no meaning there.
+void ValidateTelescopicElements(const BeamSpec& spec) {
+  size_t overlapping = spec.sections.size();
+  for (size_t s = 0; s < spec.sections.size(); ++s) {
+    if (spec.sections[s].overlap > 0.0) overlapping = s;
+  }
+  if (overlapping == spec.sections.size()) return;
+  for (size_t s = 0; s < spec.sections.size(); ++s) {
+    if (spec.sections[s].elements == 0) continue;
+    throw std::invalid_argument(
+        "boom.section[" + std::to_string(s) + "].elements = " +
+        std::to_string(spec.sections[s].elements) + " cannot be used on a telescopic boom (" +
+        "boom.section[" + std::to_string(overlapping) + "].overlap = " +
+        Num(spec.sections[overlapping].overlap) +
+        " m): leave it out and set boom.elements, which is shared among the overlap intervals");
+  }
+}
+
 void Validate(const BeamSpec& spec) {
   if (spec.sections.empty()) {
     throw std::invalid_argument("boom.section must list at least one section, got none");
@@ -44,7 +82,12 @@ void Validate(const BeamSpec& spec) {
     if (sec.EA) RequirePositive(p + "EA", *sec.EA);
     RequireNonNegative(p + "mass_per_length", sec.mass_per_length);
     if (sec.elements < 0) Fail(p + "elements", ">= 0 (0 = share of boom.elements)", sec.elements);
+    if (sec.polar_inertia_per_length) {
+      RequireNonNegative(p + "polar_inertia_per_length", *sec.polar_inertia_per_length);
+    }
+    ValidateOverlap(spec, s);
   }
+  ValidateTelescopicElements(spec);
   const double length = spec.Length();
   for (size_t k = 0; k < spec.point_masses.size(); ++k) {
     const PointMass& pm = spec.point_masses[k];
@@ -95,49 +138,48 @@ struct Moments {
   double j = 0.0;   // kg m^2, int (x - a)^2 dm
 };
 
-Moments Integrate(const BeamSpec& spec, double a, double b) {
+// Over the profile's intervals (the summed mass per length of the overlaps included).
+Moments Integrate(const BeamProfile& profile, double a, double b) {
   Moments mo;
-  double x0 = 0.0;
-  for (const BeamSection& sec : spec.sections) {
-    const double x1 = x0 + sec.length;
-    const double p = std::max(a, x0);
-    const double q = std::min(b, x1);
+  for (const ProfileInterval& in : profile.Intervals()) {
+    const double p = std::max(a, in.x_begin);
+    const double q = std::min(b, in.x_end);
     if (q > p) {
-      const double mu = sec.mass_per_length;
+      const double mu = in.mass_per_length;
       const double u = p - a;
       const double w = q - a;
       mo.m += mu * (w - u);
       mo.s += mu * (w * w - u * u) / 2.0;
       mo.j += mu * (w * w * w - u * u * u) / 3.0;
     }
-    x0 = x1;
   }
   return mo;
 }
 
 }  // namespace
 
-std::vector<int> DistributeElements(const BeamSpec& spec) {
-  const size_t ns = spec.sections.size();
+std::vector<int> ShareByLength(int elements, const std::vector<double>& lengths,
+                               const std::vector<int>& fixed) {
+  const size_t ns = lengths.size();
   std::vector<int> counts(ns, 0);
   int explicit_total = 0;
   double free_length = 0.0;
   std::vector<size_t> free;
   for (size_t s = 0; s < ns; ++s) {
-    if (spec.sections[s].elements > 0) {
-      counts[s] = spec.sections[s].elements;
+    if (fixed[s] > 0) {
+      counts[s] = fixed[s];
       explicit_total += counts[s];
     } else {
       free.push_back(s);
-      free_length += spec.sections[s].length;
+      free_length += lengths[s];
     }
   }
   if (free.empty()) return counts;
-  const int total = std::max(spec.elements - explicit_total, static_cast<int>(free.size()));
+  const int total = std::max(elements - explicit_total, static_cast<int>(free.size()));
   std::vector<double> ideal(ns, 0.0);
   int sum = 0;
   for (size_t s : free) {
-    ideal[s] = total * spec.sections[s].length / free_length;
+    ideal[s] = total * lengths[s] / free_length;
     counts[s] = std::max(1, static_cast<int>(std::floor(ideal[s])));
     sum += counts[s];
   }
@@ -164,32 +206,53 @@ std::vector<int> DistributeElements(const BeamSpec& spec) {
   return counts;
 }
 
+std::vector<int> DistributeElements(const BeamSpec& spec) {
+  std::vector<double> lengths;
+  std::vector<int> fixed;
+  for (const BeamSection& sec : spec.sections) {
+    lengths.push_back(sec.length);
+    fixed.push_back(sec.elements);
+  }
+  return ShareByLength(spec.elements, lengths, fixed);
+}
+
+std::vector<int> DistributeElements(const BeamSpec& spec, const BeamProfile& profile) {
+  // Without overlaps the intervals are the sections, and the sections' own counts apply.
+  if (!profile.HasOverlap()) return DistributeElements(spec);
+  std::vector<double> lengths;
+  for (const ProfileInterval& in : profile.Intervals()) lengths.push_back(in.length);
+  return ShareByLength(spec.elements, lengths, std::vector<int>(lengths.size(), 0));
+}
+
 RfeModel RfeModel::Build(const BeamSpec& spec) {
   Validate(spec);
   RfeModel model;
   model.spec_ = spec;
   model.length_ = spec.Length();
-  model.section_elements_ = DistributeElements(spec);
+  model.profile_ = BeamProfile::Of(spec);
+  model.interval_elements_ = DistributeElements(spec, model.profile_);
+  model.section_elements_.assign(spec.sections.size(), 0);
 
-  // Primary division: one sde at each segment middle, c = EI / Delta etc.
-  // (docs/rfe-model.md sec. 2).
-  double x0 = 0.0;
-  for (size_t s = 0; s < spec.sections.size(); ++s) {
-    const BeamSection& sec = spec.sections[s];
-    const int ne = model.section_elements_[s];
-    const double delta = sec.length / ne;
+  // Primary division: one sde at each segment middle, c = EI / Delta etc., with the summed
+  // properties of the profile interval the segment lies in (docs/rfe-model.md sec. 2 and 13).
+  const std::vector<ProfileInterval>& intervals = model.profile_.Intervals();
+  for (size_t v = 0; v < intervals.size(); ++v) {
+    const ProfileInterval& in = intervals[v];
+    const int ne = model.interval_elements_[v];
+    const double delta = in.length / ne;
     for (int k = 0; k < ne; ++k) {
       SpringDampingElement sde;
-      sde.x = x0 + (k + 0.5) * delta;
+      sde.x = in.x_begin + (k + 0.5) * delta;
       sde.segment_length = delta;
-      sde.stiffness = sec.EI / delta;
-      sde.axial_stiffness = sec.EA ? *sec.EA / delta : 0.0;
-      sde.lateral_stiffness = sec.EI_lateral ? *sec.EI_lateral / delta : 0.0;
-      sde.torsional_stiffness = sec.GJ ? *sec.GJ / delta : 0.0;
-      sde.section = static_cast<int>(s);
+      sde.stiffness = in.EI / delta;
+      sde.axial_stiffness = in.EA ? *in.EA / delta : 0.0;
+      sde.lateral_stiffness = in.EI_lateral ? *in.EI_lateral / delta : 0.0;
+      sde.torsional_stiffness = in.GJ ? *in.GJ / delta : 0.0;
+      sde.section = in.first_section;
+      sde.interval = static_cast<int>(v);
       model.sdes_.push_back(sde);
     }
-    x0 += sec.length;
+    for (int s = in.first_section; s <= in.last_section; ++s) model.section_elements_[s] += ne;
   }
   const int n = model.ElementCount();
 
@@ -200,7 +263,7 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
   for (int i = 0; i <= n; ++i) {
     const double a = i == 0 ? 0.0 : model.sdes_[i - 1].x;
     const double b = i == n ? model.length_ : model.sdes_[i].x;
-    Moments mo = Integrate(spec, a, b);
+    Moments mo = Integrate(model.profile_, a, b);
     double point_inertia = 0.0;
     for (const PointMass& pm : spec.point_masses) {
       // A point mass at an sde belongs to the distal rfe; the tip belongs to rfe n.

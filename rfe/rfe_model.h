@@ -14,6 +14,7 @@
 #include <Eigen/SparseCore>
 
 #include "rfe/beam.h"
+#include "rfe/beam_profile.h"
 #include "rfe/damping_model.h"
 
 namespace rfekit::rfe {
@@ -40,14 +41,17 @@ struct SpringDampingElement {
   double lateral_damping = 0.0;      // N m s/rad, beta EI_lateral / Delta
   double torsional_stiffness = 0.0;  // N m/rad, GJ / Delta (0 when the section has no GJ)
   double torsional_damping = 0.0;    // N m s/rad, beta GJ / Delta
-  int section = 0;                // index of the BeamSection it belongs to
+  // Index of the BeamSection it belongs to; in an overlap (docs/rfe-model.md sec. 13) the
+  // foot-most of the covering sections, which `interval` lists in full.
+  int section = 0;
+  int interval = 0;               // index of its BeamProfile interval (= section without overlaps)
 };
 
 class RfeModel {
  public:
-  // Discretises `spec` (docs/rfe-model.md sec. 1-3). Throws std::invalid_argument naming the
-  // field when the spec is not physical (no section, non-positive length or EI, negative
-  // mass, ...).
+  // Discretises `spec` (docs/rfe-model.md sec. 1-3; a telescopic boom through its profile,
+  // sec. 13). Throws std::invalid_argument naming the field when the spec is not physical (no
+  // section, non-positive length or EI, negative mass, an overlap too long, ...).
   static RfeModel Build(const BeamSpec& spec);
 
   int ElementCount() const { return static_cast<int>(sdes_.size()); }  // n sdes; n + 1 rfes
@@ -102,14 +106,21 @@ class RfeModel {
   Eigen::MatrixXd AxialMassMatrix() const;
   Eigen::MatrixXd AxialStiffnessMatrix() const;
 
-  // Segments per section after the primary division (docs/rfe-model.md sec. 1).
+  // Segments per section after the primary division (docs/rfe-model.md sec. 1); in a telescopic
+  // boom a segment in an overlap counts for both sections.
   const std::vector<int>& SectionElements() const { return section_elements_; }
+  // The effective properties along the axis and the segments of each of its intervals
+  // (docs/rfe-model.md sec. 13); without overlaps they are the sections and SectionElements.
+  const BeamProfile& Profile() const { return profile_; }
+  const std::vector<int>& IntervalElements() const { return interval_elements_; }
 
  private:
   BeamSpec spec_;
   std::vector<RigidElement> rfes_;
   std::vector<SpringDampingElement> sdes_;
   std::vector<int> section_elements_;
+  BeamProfile profile_;
+  std::vector<int> interval_elements_;
   double length_ = 0.0;
   double beta_ = 0.0;
   DampingTerms damping_terms_;
@@ -119,5 +130,15 @@ class RfeModel {
 // own `elements` keeps it; the others share what is left of spec.elements in proportion to their
 // length, at least one each, rounded to the total by largest remainders (ties to the foot side).
 std::vector<int> DistributeElements(const BeamSpec& spec);
+
+// Primary division of a beam with its profile: segments per profile interval. Without overlaps
+// this is DistributeElements(spec); with overlaps spec.elements is shared among the intervals by
+// the same rule (every section's own count must be 0, checked by RfeModel::Build).
+std::vector<int> DistributeElements(const BeamSpec& spec, const BeamProfile& profile);
+
+// The sharing rule of DistributeElements for pieces of the given lengths (m): a piece with
+// fixed[s] > 0 keeps it, the others share what is left of `elements`.
+std::vector<int> ShareByLength(int elements, const std::vector<double>& lengths,
+                               const std::vector<int>& fixed);
 
 }  // namespace rfekit::rfe

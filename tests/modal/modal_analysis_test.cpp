@@ -30,16 +30,16 @@ constexpr double kTable = 2e-6;
 BeamSpec Uniform(int n) {
   BeamSpec spec;
   spec.elements = n;
-  spec.sections = {BeamSection{1.0, 1.0, {}, {}, {}, 1.0, 0}};
+  spec.sections = {BeamSection{1.0, 1.0, {}, {}, {}, 1.0, 0, 0.0, {}}};
   return spec;
 }
 
 BeamSpec Stepped(int n) {
   BeamSpec spec;
   spec.elements = n;
-  spec.sections = {BeamSection{12.0, 4e8, {}, {}, {}, 300.0, 0},
-                   BeamSection{10.0, 2e8, {}, {}, {}, 220.0, 0},
-                   BeamSection{8.0, 8e7, {}, {}, {}, 150.0, 0}};
+  spec.sections = {BeamSection{12.0, 4e8, {}, {}, {}, 300.0, 0, 0.0, {}},
+                   BeamSection{10.0, 2e8, {}, {}, {}, 220.0, 0, 0.0, {}},
+                   BeamSection{8.0, 8e7, {}, {}, {}, 150.0, 0, 0.0, {}}};
   spec.point_masses = {PointMass{30.0, 400.0, 25.0}};
   spec.damping_ratio = 0.02;
   return spec;

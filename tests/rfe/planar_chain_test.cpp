@@ -21,8 +21,8 @@ constexpr double kRoundOff = 1e-10;
 BeamSpec Boom(int n, bool damped) {
   BeamSpec spec;
   spec.elements = n;
-  spec.sections = {BeamSection{18.0, 1.5e9, {}, {}, {}, 320.0, 0},
-                   BeamSection{12.0, 6e8, {}, {}, {}, 200.0, 0}};
+  spec.sections = {BeamSection{18.0, 1.5e9, {}, {}, {}, 320.0, 0, 0.0, {}},
+                   BeamSection{12.0, 6e8, {}, {}, {}, 200.0, 0, 0.0, {}}};
   spec.point_masses = {PointMass{30.0, 500.0, 12.0}};
   if (damped) spec.damping_ratio = 0.02;
   return spec;
@@ -289,7 +289,7 @@ TEST(PlanarChain, FreeUndampedChainConservesEnergyInLargeRotations) {
   // energy exchanged.
   BeamSpec spec;
   spec.elements = 6;
-  spec.sections = {BeamSection{3.0, 100.0, {}, {}, {}, 2.0, 0}};
+  spec.sections = {BeamSection{3.0, 100.0, {}, {}, {}, 2.0, 0, 0.0, {}}};
   spec.point_masses = {PointMass{3.0, 1.0, 0.0}};
   const RfeModel model = RfeModel::Build(spec);
   PlanarChainWorkspace ws(model);

@@ -180,9 +180,9 @@ TEST(RfeModel, AxialChainMatchesLumpedClosedForm) {
 BeamSpec Stepped(int elements) {
   BeamSpec spec;
   spec.elements = elements;
-  spec.sections = {BeamSection{12.0, 4e8, {}, {}, {}, 300.0, 0},
-                   BeamSection{10.0, 2e8, {}, {}, {}, 220.0, 0},
-                   BeamSection{8.0, 8e7, {}, {}, {}, 150.0, 0}};
+  spec.sections = {BeamSection{12.0, 4e8, {}, {}, {}, 300.0, 0, 0.0, {}},
+                   BeamSection{10.0, 2e8, {}, {}, {}, 220.0, 0, 0.0, {}},
+                   BeamSection{8.0, 8e7, {}, {}, {}, 150.0, 0, 0.0, {}}};
   spec.point_masses = {PointMass{12.0, 250.0, 40.0}, PointMass{30.0, 400.0, 25.0}};
   return spec;
 }
