@@ -31,7 +31,8 @@ ProfileInterval MakeInterval(const std::vector<BeamSection>& sections, double a,
     in.EI += sections[s].EI;
     in.mass_per_length += sections[s].mass_per_length;
   }
-  in.EI_lateral = SumIfAll(sections, first, last, [](const BeamSection& s) { return s.EI_lateral; });
+  in.EI_lateral =
+      SumIfAll(sections, first, last, [](const BeamSection& s) { return s.EI_lateral; });
   in.GJ = SumIfAll(sections, first, last, [](const BeamSection& s) { return s.GJ; });
   in.EA = SumIfAll(sections, first, last, [](const BeamSection& s) { return s.EA; });
   in.polar_inertia_per_length = SumIfAll(sections, first, last, PolarInertiaPerLength);

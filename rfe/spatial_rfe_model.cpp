@@ -152,7 +152,9 @@ Eigen::SparseMatrix<double> SpatialRfeModel::SparseMassMatrix() const {
   entries.reserve(3 * static_cast<size_t>(n) * n);
   for (int a = 0; a < 3; ++a) {
     for (int j = 0; j < n; ++j) {
-      for (int k = 0; k < n; ++k) entries.emplace_back(3 * j + a, 3 * k + a, m(3 * j + a, 3 * k + a));
+      for (int k = 0; k < n; ++k) {
+        entries.emplace_back(3 * j + a, 3 * k + a, m(3 * j + a, 3 * k + a));
+      }
     }
   }
   Eigen::SparseMatrix<double> s(3 * n, 3 * n);

@@ -2,19 +2,18 @@
 // The rigid finite element model of a spatial beam (docs/rfe-model.md sec. 13): the planar
 // model's divisions (rfe::RfeModel, which it holds) with three rotational sde coefficients and
 // three principal inertias per rfe, and the linearised clamped model in joint coordinates. Built
-// once from a BeamSpec and never mutated. The nonlinear spatial chain is rfe/spatial_chain.h.
+// once from a BeamSpec and never mutated; a nonlinear spatial chain consumes Rfes() and Sdes().
 //
 // Body axes of every rfe, in the undeformed beam: x along the beam axis (foot to tip), y
 // transverse in the luffing plane (up when the boom is horizontal), z = x cross y (lateral,
 // horizontal). Rotation about
-//   x: torsion,                             GJ,         c_x = GJ / Delta,
-//   y: lateral bending (slewing plane, the axis moves along z), EI_lateral, c_y = EI_lateral / Delta,
-//   z: luffing bending (the axis moves along y),                EI,         c_z = EI / Delta.
-
-#include <vector>
+//   x: torsion, GJ, c_x = GJ / Delta;
+//   y: lateral bending (slewing plane: the axis moves along z), c_y = EI_lateral / Delta;
+//   z: luffing bending (the axis moves along y), c_z = EI / Delta.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <vector>
 
 #include "rfe/beam.h"
 #include "rfe/rfe_model.h"
@@ -45,8 +44,8 @@ struct SpatialSpringDampingElement {
   // N m/rad, [c_x, c_y, c_z] = [GJ, EI_lateral, EI] / Delta (the profile interval's sums).
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();
   Eigen::Vector3d damping = Eigen::Vector3d::Zero();  // N m s/rad, beta * stiffness
-  int section = 0;   // as SpringDampingElement::section
-  int interval = 0;  // its BeamProfile interval
+  int section = 0;                                    // as SpringDampingElement::section
+  int interval = 0;                                   // its BeamProfile interval
 };
 
 class SpatialRfeModel {
@@ -69,7 +68,7 @@ class SpatialRfeModel {
   // The planar model of the same beam: its luffing-plane block is this model's.
   const RfeModel& Planar() const { return planar_; }
   const BeamSpec& Spec() const { return planar_.Spec(); }
-  double Length() const { return planar_.Length(); }           // m, extended
+  double Length() const { return planar_.Length(); }            // m, extended
   double DampingBeta() const { return planar_.DampingBeta(); }  // s, d = beta c on every axis
 
   // Linearised about the undeformed straight beam, clamped at the foot, coordinates per sde

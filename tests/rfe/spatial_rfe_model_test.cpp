@@ -97,9 +97,8 @@ TEST(SpatialRfeModel, UniformCantileverMatchesTheExactRfeValuesInBothBendingPlan
   // 5 decimals, so half a unit of the last digit plus round-off.
   constexpr double kTableDigits = 6e-6;
   const int ns[3] = {5, 10, 20};
-  const double table[3][3] = {{3.54855, 22.75594, 64.83396},
-                              {3.52410, 22.21114, 62.50104},
-                              {3.51803, 22.07845, 61.89879}};
+  const double table[3][3] = {
+      {3.54855, 22.75594, 64.83396}, {3.52410, 22.21114, 62.50104}, {3.51803, 22.07845, 61.89879}};
   for (int q = 0; q < 3; ++q) {
     const SpatialRfeModel model = SpatialRfeModel::Build(Uniform(ns[q]));
     const Eigen::VectorXd luffing = PlaneFrequencies(model, SpatialAxis::kLuffing, 3);
@@ -154,11 +153,12 @@ TEST(SpatialRfeModel, TorsionIsTheLumpedChainOfThePolarInertias) {
   // -x^2/6 (x = (2k-1) pi / (4n)) falling by 4 when n doubles.
   Eigen::VectorXd previous;
   for (int n : {20, 40, 80}) {
-    const Eigen::VectorXd w =
-        PlaneFrequencies(SpatialRfeModel::Build(Uniform(n, length, ei, mu)), SpatialAxis::kTorsion, 3);
+    const Eigen::VectorXd w = PlaneFrequencies(SpatialRfeModel::Build(Uniform(n, length, ei, mu)),
+                                               SpatialAxis::kTorsion, 3);
     Eigen::VectorXd err(3);
     for (int k = 1; k <= 3; ++k) {
-      const double continuum = (2 * k - 1) * M_PI / (2 * length) * std::sqrt(0.5 * ei / (0.02 * mu));
+      const double continuum =
+          (2 * k - 1) * M_PI / (2 * length) * std::sqrt(0.5 * ei / (0.02 * mu));
       err[k - 1] = w[k - 1] / continuum - 1.0;
       const double x = (2 * k - 1) * M_PI / (4.0 * n);
       EXPECT_LT(err[k - 1], 0.0) << n << " " << k;
@@ -191,7 +191,8 @@ TEST(SpatialRfeModel, StaticTipLoadsInEachPlaneAreTheMidpointRule) {
       fy[SpatialRfeModel::Index(k, SpatialAxis::kLateral)] = -p * arm;
       fx[SpatialRfeModel::Index(k, SpatialAxis::kTorsion)] = torque;
     }
-    const Eigen::VectorXd phi_z = Static(model, fz), phi_y = Static(model, fy), phi_x = Static(model, fx);
+    const Eigen::VectorXd phi_z = Static(model, fz), phi_y = Static(model, fy),
+                          phi_x = Static(model, fx);
     double w_y = 0.0, w_z = 0.0, rotation = 0.0;
     for (int k = 1; k <= n; ++k) {
       const double arm = length - model.Sdes()[k - 1].x;
@@ -262,8 +263,8 @@ HermiteBeam Hermite(const std::vector<Piece>& pieces, int per_piece, double tip_
     Eigen::Matrix4d ke, me;
     ke << 12, 6 * l, -12, 6 * l, 6 * l, 4 * l * l, -6 * l, 2 * l * l, -12, -6 * l, 12, -6 * l,
         6 * l, 2 * l * l, -6 * l, 4 * l * l;
-    me << 156, 22 * l, 54, -13 * l, 22 * l, 4 * l * l, 13 * l, -3 * l * l, 54, 13 * l, 156,
-        -22 * l, -13 * l, -3 * l * l, -22 * l, 4 * l * l;
+    me << 156, 22 * l, 54, -13 * l, 22 * l, 4 * l * l, 13 * l, -3 * l * l, 54, 13 * l, 156, -22 * l,
+        -13 * l, -3 * l * l, -22 * l, 4 * l * l;
     for (int q = 0; q < per_piece; ++q, ++e) {
       k.block<4, 4>(2 * e, 2 * e) += piece.ei / (l * l * l) * ke;
       m.block<4, 4>(2 * e, 2 * e) += piece.mu * l / 420.0 * me;
@@ -296,10 +297,12 @@ double HermiteTipDeflection(const HermiteBeam& beam, double p) {
 }
 
 TEST(SpatialRfeModel, TelescopicBoomMatchesHermiteFiniteElementsInBothPlanes) {
-  // Reference: 20 Hermite elements per piece (<= 0.45 m, O(h^4): ~1e-9 on modes 1-3). The RFE
-  // error is O(1/n^2): at n = 120 (Delta = 0.25 m) the uniform beam's are 1.6e-5, 5.6e-5 and
-  // 9.1e-5 on modes 1-3, so 2e-4 bounds the stepped boom with margin for its steps; it falls
-  // by 4 from n = 60 (band 0.1: the O(1/n^4) term).
+  // Reference: 20 Hermite elements per piece (<= 0.45 m). Measured against 10 and 40 per piece,
+  // it is within 5e-8 on modes 1-3 (O(h^4) discretisation ~2e-8 on mode 3, and on mode 1 the
+  // round-off floor of the double-precision K, which finer meshes raise), 400 times below the
+  // RFE error. That is O(1/n^2): at n = 120 (Delta = 0.25 m) the uniform beam's are 1.6e-5,
+  // 5.6e-5 and 9.1e-5 on modes 1-3 (measured here: 2.1e-5, 5.2e-5, 9.3e-5 in both planes), so
+  // 2e-4 bounds it with margin; it falls by 4 from n = 60 (band 0.1: the O(1/n^4) term).
   constexpr double kRfeError = 2e-4;
   const double p = 1e4;
   const SpatialRfeModel m60 = SpatialRfeModel::Build(DefaultBoom(60));
@@ -358,7 +361,8 @@ TEST(SpatialRfeModel, PlanarTelescopicModelIsTheLuffingBlock) {
       if (a == b) continue;
       for (int j = 1; j <= 30; ++j) {
         for (int k = 1; k <= 30; ++k) {
-          EXPECT_EQ(m(SpatialRfeModel::Index(j, kAxes[a]), SpatialRfeModel::Index(k, kAxes[b])), 0.0);
+          EXPECT_EQ(m(SpatialRfeModel::Index(j, kAxes[a]), SpatialRfeModel::Index(k, kAxes[b])),
+                    0.0);
         }
       }
     }
@@ -366,7 +370,8 @@ TEST(SpatialRfeModel, PlanarTelescopicModelIsTheLuffingBlock) {
   // The extended length, and a segment boundary at every section start and end.
   EXPECT_DOUBLE_EQ(planar.Length(), 30.0);
   std::vector<double> edges = {0.0};
-  for (const SpringDampingElement& sde : planar.Sdes()) edges.push_back(sde.x + sde.segment_length / 2);
+  for (const SpringDampingElement& sde : planar.Sdes())
+    edges.push_back(sde.x + sde.segment_length / 2);
   for (double cut : {9.0, 10.5, 16.5, 18.0, 23.0, 24.5, 30.0}) {
     bool found = false;
     for (double e : edges) found = found || std::abs(e - cut) < 1e-12;
@@ -482,7 +487,8 @@ TEST(SpatialRfeModel, DampingIsBetaTimesStiffnessOnEveryAxis) {
   const double w1 = PlaneFrequencies(model, SpatialAxis::kLuffing, 1)[0];
   EXPECT_LT(Relative(model.DampingBeta(), 2 * 0.02 / w1), 1e-12);
   for (const SpatialSpringDampingElement& sde : model.Sdes()) {
-    for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(sde.damping[a], model.DampingBeta() * sde.stiffness[a]);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_DOUBLE_EQ(sde.damping[a], model.DampingBeta() * sde.stiffness[a]);
   }
   EXPECT_EQ(model.DampingMatrix(), model.DampingBeta() * model.StiffnessMatrix());
   EXPECT_EQ(model.SparseDampingMatrix().nonZeros(), 90);
@@ -511,7 +517,8 @@ TEST(SpatialRfeModel, BadSpecsThrowNamingTheField) {
   ExpectMessage(spec, "boom.section[1].overlap must be >= 0, got -0.5");
   spec = DefaultBoom(30);
   spec.sections[0].overlap = 1.0;
-  ExpectMessage(spec, "boom.section[0].overlap must be 0 (the first section starts at the foot), got 1");
+  ExpectMessage(spec,
+                "boom.section[0].overlap must be 0 (the first section starts at the foot), got 1");
   spec = DefaultBoom(30);
   spec.sections[1].polar_inertia_per_length = -2.0;
   ExpectMessage(spec, "boom.section[1].polar_inertia_per_length must be >= 0, got -2");
@@ -523,7 +530,8 @@ TEST(SpatialRfeModel, BadSpecsThrowNamingTheField) {
   ExpectMessage(spec, "boom.point_mass[0].position must be in [0, L = 30] m, got 34");
   spec = DefaultBoom(30);
   spec.sections[1].EI_lateral.reset();
-  ExpectMessage(spec, "boom.section[1].EI_lateral (N m^2, bending in the slewing plane) is required");
+  ExpectMessage(spec,
+                "boom.section[1].EI_lateral (N m^2, bending in the slewing plane) is required");
   spec = DefaultBoom(30);
   spec.sections[3].GJ.reset();
   ExpectMessage(spec, "boom.section[3].GJ (N m^2, torsion) is required");
