@@ -18,8 +18,10 @@ struct ProfileInterval {
   // m, x_end - x_begin; the section's own `length` when the interval is one whole section (so
   // that a beam without overlaps divides exactly as it did when the division went by section).
   double length = 0.0;
-  int first_section = 0;  // the sections covering it are first_section..last_section
-  int last_section = 0;   //   (contiguous: section starts and ends both increase outwards)
+  // The sections covering it are first_section..last_section (contiguous: the section starts
+  // and ends both increase outwards).
+  int first_section = 0;
+  int last_section = 0;
   double EI = 0.0;               // N m^2, luffing-plane bending, summed over the covering sections
   double mass_per_length = 0.0;  // kg/m, summed
   // Summed where every covering section has the value, else absent.

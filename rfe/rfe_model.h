@@ -23,7 +23,7 @@ namespace rfekit::rfe {
 struct RigidElement {
   double x_begin = 0.0;   // m, axial position of its proximal joint (0 for rfe 0, else x_k of sde k)
   double length = 0.0;    // m, lambda_i: from its proximal joint to its distal joint (or the tip)
-  double mass = 0.0;      // kg, beam mass of its length plus the point masses on it
+  double mass = 0.0;      // kg, beam mass of its length (overlaps summed) plus its point masses
   double centroid = 0.0;  // m, a_i: centre of mass measured from its proximal joint along its axis
   double inertia = 0.0;   // kg m^2, moment of inertia about its centre of mass (luffing plane)
 };

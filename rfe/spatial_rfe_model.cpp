@@ -146,15 +146,21 @@ Eigen::MatrixXd SpatialRfeModel::DampingMatrix() const {
 }
 
 Eigen::SparseMatrix<double> SpatialRfeModel::SparseMassMatrix() const {
-  const Eigen::MatrixXd m = MassMatrix();
-  std::vector<Eigen::Triplet<double>> entries;
+  // From the blocks, without the dense 3n x 3n matrix (9 n^2 doubles, 6 n^2 of them zero).
   const int n = ElementCount();
+  const Eigen::MatrixXd bending = planar_.MassMatrix();
+  std::vector<double> suffix(n + 2, 0.0);
+  for (int i = n; i >= 1; --i) suffix[i] = suffix[i + 1] + rfes_[i].inertia.x();
+  std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(3 * static_cast<size_t>(n) * n);
-  for (int a = 0; a < 3; ++a) {
-    for (int j = 0; j < n; ++j) {
-      for (int k = 0; k < n; ++k) {
-        entries.emplace_back(3 * j + a, 3 * k + a, m(3 * j + a, 3 * k + a));
-      }
+  for (int j = 1; j <= n; ++j) {
+    for (int k = 1; k <= n; ++k) {
+      entries.emplace_back(Index(j, SpatialAxis::kTorsion), Index(k, SpatialAxis::kTorsion),
+                           suffix[std::max(j, k)]);
+      entries.emplace_back(Index(j, SpatialAxis::kLateral), Index(k, SpatialAxis::kLateral),
+                           bending(j - 1, k - 1));
+      entries.emplace_back(Index(j, SpatialAxis::kLuffing), Index(k, SpatialAxis::kLuffing),
+                           bending(j - 1, k - 1));
     }
   }
   Eigen::SparseMatrix<double> s(3 * n, 3 * n);

@@ -1,6 +1,7 @@
 // SpatialRfeModel: the three decoupled planes of the linear clamped spatial RFE beam against
 // closed forms (uniform cantilever, lumped torsion chain, midpoint-rule deflections), an
-// independent Hermite-cubic FE beam of the telescopic boom written here, and the planar model.
+// independent Hermite-cubic beam and linear torsion-rod FE of the telescopic boom written here,
+// and the planar model.
 #include "rfe/spatial_rfe_model.h"
 
 #include <cmath>
@@ -213,23 +214,34 @@ TEST(SpatialRfeModel, StaticTipLoadsInEachPlaneAreTheMidpointRule) {
   }
 }
 
-// ---- An independent reference for the telescopic boom: Euler-Bernoulli Hermite-cubic FE ----
+// ---- Independent references for the telescopic boom: Hermite-cubic beam and linear rod FE ----
 
-// A prismatic piece of the reference beam, with the summed properties of its sections.
+// A prismatic piece of the reference beam, with the summed properties of its sections: in
+// bending the stiffness EI and the mass per length, in torsion GJ and rho J_0.
 struct Piece {
   double length = 0.0;  // m
   double ei = 0.0;      // N m^2
-  double mu = 0.0;      // kg/m
+  double mu = 0.0;      // kg/m (bending) or kg m (torsion)
 };
 
 // The default boom's pieces, by hand: sections at [0, 10.5], [9, 18], [16.5, 24.5], [23, 30]
-// (each starts 1.5 m before the previous one's end); `lateral` picks EI_lateral.
-std::vector<Piece> DefaultBoomPieces(bool lateral) {
+// (each starts 1.5 m before the previous one's end), for one axis; in torsion rho J_0 is the
+// steel estimate (7850 / 2.1e11)(EI + EI_lateral) of beam.h.
+std::vector<Piece> DefaultBoomPieces(SpatialAxis axis) {
   const double start[4] = {0.0, 9.0, 16.5, 23.0};
   const double end[4] = {10.5, 18.0, 24.5, 30.0};
-  const double ei[4] = {2.4e9, 1.5e9, 0.9e9, 0.5e9};
+  const double ei_luffing[4] = {2.4e9, 1.5e9, 0.9e9, 0.5e9};
   const double ei_lateral[4] = {1.6e9, 1.0e9, 0.6e9, 0.33e9};
-  const double mu[4] = {230.0, 180.0, 140.0, 110.0};
+  const double gj[4] = {9e8, 5.5e8, 3.3e8, 1.8e8};
+  double ei[4], mu[4];
+  for (int s = 0; s < 4; ++s) {
+    const double mass[4] = {230.0, 180.0, 140.0, 110.0};
+    ei[s] = axis == SpatialAxis::kLuffing   ? ei_luffing[s]
+            : axis == SpatialAxis::kLateral ? ei_lateral[s]
+                                            : gj[s];
+    mu[s] = axis == SpatialAxis::kTorsion ? 7850.0 / 2.1e11 * (ei_luffing[s] + ei_lateral[s])
+                                          : mass[s];
+  }
   const double cuts[8] = {0.0, 9.0, 10.5, 16.5, 18.0, 23.0, 24.5, 30.0};
   std::vector<Piece> pieces;
   for (int c = 0; c + 1 < 8; ++c) {
@@ -238,7 +250,7 @@ std::vector<Piece> DefaultBoomPieces(bool lateral) {
     const double middle = 0.5 * (cuts[c] + cuts[c + 1]);
     for (int s = 0; s < 4; ++s) {
       if (start[s] < middle && middle < end[s]) {
-        piece.ei += lateral ? ei_lateral[s] : ei[s];
+        piece.ei += ei[s];
         piece.mu += mu[s];
       }
     }
@@ -247,14 +259,16 @@ std::vector<Piece> DefaultBoomPieces(bool lateral) {
   return pieces;
 }
 
-// Clamped-free Hermite-cubic beam (consistent mass, e.g. Przemieniecki, Theory of Matrix
-// Structural Analysis, ch. 11) with `per_piece` elements in every piece (so nodes at every
-// section boundary) and a point mass at the tip: free-dof K and M, dofs (w, w') of nodes 1..N.
-struct HermiteBeam {
+// Stiffness and mass matrices of a clamped FE model, free dofs only.
+struct FeMatrices {
   Eigen::MatrixXd k, m;
 };
 
-HermiteBeam Hermite(const std::vector<Piece>& pieces, int per_piece, double tip_mass) {
+// Clamped-free Hermite-cubic beam (consistent mass, e.g. Przemieniecki, Theory of Matrix
+// Structural Analysis, ch. 11) with `per_piece` elements in every piece (so nodes at every
+// section boundary) and a point mass at the tip; dofs (w, w') of nodes 1..N.
+
+FeMatrices Hermite(const std::vector<Piece>& pieces, int per_piece, double tip_mass) {
   const int ne = per_piece * static_cast<int>(pieces.size());
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(2 * ne + 2, 2 * ne + 2), m = k;
   int e = 0;
@@ -274,7 +288,7 @@ HermiteBeam Hermite(const std::vector<Piece>& pieces, int per_piece, double tip_
   return {k.bottomRightCorner(2 * ne, 2 * ne), m.bottomRightCorner(2 * ne, 2 * ne)};
 }
 
-Eigen::VectorXd HermiteFrequencies(const HermiteBeam& beam, int modes) {
+Eigen::VectorXd FeFrequencies(const FeMatrices& beam, int modes) {
   // L^-1 M L^-T u = (1/omega^2) u with K = L L^T: the low modes keep full relative accuracy.
   const int dofs = static_cast<int>(beam.k.rows());
   const Eigen::LLT<Eigen::MatrixXd> llt(beam.k);
@@ -289,7 +303,7 @@ Eigen::VectorXd HermiteFrequencies(const HermiteBeam& beam, int modes) {
 
 // Tip deflection under a tip force P: the cubic elements are exact for nodal loads on
 // piecewise-constant EI.
-double HermiteTipDeflection(const HermiteBeam& beam, double p) {
+double HermiteTipDeflection(const FeMatrices& beam, double p) {
   const int dofs = static_cast<int>(beam.k.rows());
   Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs);
   f[dofs - 2] = p;
@@ -308,8 +322,8 @@ TEST(SpatialRfeModel, TelescopicBoomMatchesHermiteFiniteElementsInBothPlanes) {
   const SpatialRfeModel m60 = SpatialRfeModel::Build(DefaultBoom(60));
   const SpatialRfeModel m120 = SpatialRfeModel::Build(DefaultBoom(120));
   for (const SpatialAxis axis : {SpatialAxis::kLuffing, SpatialAxis::kLateral}) {
-    const HermiteBeam fe = Hermite(DefaultBoomPieces(axis == SpatialAxis::kLateral), 20, 300.0);
-    const Eigen::VectorXd ref = HermiteFrequencies(fe, 3);
+    const FeMatrices fe = Hermite(DefaultBoomPieces(axis), 20, 300.0);
+    const Eigen::VectorXd ref = FeFrequencies(fe, 3);
     const Eigen::VectorXd w60 = PlaneFrequencies(m60, axis, 3);
     const Eigen::VectorXd w120 = PlaneFrequencies(m120, axis, 3);
     for (int j = 0; j < 3; ++j) {
@@ -331,6 +345,64 @@ TEST(SpatialRfeModel, TelescopicBoomMatchesHermiteFiniteElementsInBothPlanes) {
     const double bound = p * 30.0 * 0.25 * 0.25 / (12.0 * ei_min);
     EXPECT_GT(delta_fe - delta_rfe, 0.0);
     EXPECT_LT(delta_fe - delta_rfe, bound);
+  }
+}
+
+// Clamped-free torsion rod of linear elements (consistent mass rho J_0 l / 6 [2 1; 1 2],
+// stiffness GJ / l [1 -1; -1 1]), `per_piece` in every piece; dofs the twists of nodes 1..N.
+FeMatrices TorsionRod(const std::vector<Piece>& pieces, int per_piece) {
+  const int ne = per_piece * static_cast<int>(pieces.size());
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(ne + 1, ne + 1), m = k;
+  int e = 0;
+  for (const Piece& piece : pieces) {
+    const double l = piece.length / per_piece;
+    Eigen::Matrix2d ke, me;
+    ke << 1, -1, -1, 1;
+    me << 2, 1, 1, 2;
+    for (int q = 0; q < per_piece; ++q, ++e) {
+      k.block<2, 2>(e, e) += piece.ei / l * ke;
+      m.block<2, 2>(e, e) += piece.mu * l / 6.0 * me;
+    }
+  }
+  return {k.bottomRightCorner(ne, ne), m.bottomRightCorner(ne, ne)};
+}
+
+TEST(SpatialRfeModel, TelescopicTorsionMatchesALinearElementRod) {
+  // Reference: the rod's frequencies converge as O(h^2) from above, so the Richardson value
+  // (4 w_{h/2} - w_h) / 3 of 40 and 80 elements per piece is O(h^4): within 1e-9 of the one of
+  // 80 and 160 (measured). The RFE chain of discs converges as O(1/n^2) from below (the uniform
+  // beam: -x^2/6, x = (2k-1) pi / (4n), 7e-6, 6e-5, 1.8e-4 for modes 1-3 at n = 120; measured
+  // here -1.3e-5, -6.5e-5, -1.7e-4); 4e-4 bounds it with margin.
+  constexpr double kRfeError = 4e-4;
+  const std::vector<Piece> pieces = DefaultBoomPieces(SpatialAxis::kTorsion);
+  const Eigen::VectorXd coarse = FeFrequencies(TorsionRod(pieces, 40), 3);
+  const Eigen::VectorXd fine = FeFrequencies(TorsionRod(pieces, 80), 3);
+  const Eigen::VectorXd ref = (4.0 * fine - coarse) / 3.0;
+  const Eigen::VectorXd w60 =
+      PlaneFrequencies(SpatialRfeModel::Build(DefaultBoom(60)), SpatialAxis::kTorsion, 3);
+  const Eigen::VectorXd w120 =
+      PlaneFrequencies(SpatialRfeModel::Build(DefaultBoom(120)), SpatialAxis::kTorsion, 3);
+  for (int j = 0; j < 3; ++j) {
+    const double e60 = w60[j] / ref[j] - 1.0, e120 = w120[j] / ref[j] - 1.0;
+    EXPECT_LT(e120, 0.0) << j;
+    EXPECT_GT(e120, -kRfeError) << j;
+    EXPECT_NEAR(e60 / e120, 4.0, 0.1) << j;
+  }
+}
+
+TEST(SpatialRfeModel, TelescopicTipTorqueTwistsByTheSumOfThePieceCompliances) {
+  // GJ is constant on every segment, so T sum Delta / GJ_k = T int dx / GJ(x) exactly: the
+  // pieces by hand with the overlaps' summed GJ (9e8, 9e8 + 5.5e8, 5.5e8, 5.5e8 + 3.3e8, ...).
+  const double torque = 5e3;
+  const double piece[7] = {9.0, 1.5, 6.0, 1.5, 5.0, 1.5, 5.5};
+  const double gj[7] = {9e8, 14.5e8, 5.5e8, 8.8e8, 3.3e8, 5.1e8, 1.8e8};
+  double expected = 0.0;
+  for (int v = 0; v < 7; ++v) expected += torque * piece[v] / gj[v];
+  for (int n : {7, 30, 120}) {
+    const SpatialRfeModel model = SpatialRfeModel::Build(DefaultBoom(n));
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * n);
+    for (int k = 1; k <= n; ++k) f[SpatialRfeModel::Index(k, SpatialAxis::kTorsion)] = torque;
+    EXPECT_LT(Relative(Static(model, f).sum(), expected), kExact) << n;
   }
 }
 
