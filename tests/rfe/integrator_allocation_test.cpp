@@ -13,6 +13,7 @@
 #include "rfe/cvode_integrator.h"
 #include "rfe/dormand_prince_integrator.h"
 #include "rfe/rk4_integrator.h"
+#include "rfe/spatial_chain.h"
 #include "tests/rfe/integrator_test_systems.h"
 
 #if defined(__has_feature)
@@ -192,6 +193,38 @@ TEST(Allocation, ConstrainedSolveAllocatesNothing) {
     // Energy check of the physics: from rest at height 0, |v|^2 / 2 = -g y (exact to RK4 error).
     EXPECT_NEAR(0.5 * x.tail(2).squaredNorm(), -9.81 * x[1], 1e-6);
   }
+}
+
+// The spatial chain's algorithms on a caller-owned workspace (spatial_chain.h): no allocation
+// after the workspace, the vectors and the matrix are built.
+TEST(Allocation, SpatialChainAlgorithmsAllocateNothing) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by a sanitizer";
+#endif
+  const int n = 10;
+  std::vector<SpatialChainBody> bodies(n + 1, {1.0, 2.0, 0.5, Eigen::Vector3d(0.1, 0.2, 0.2)});
+  std::vector<SpatialChainJoint> joints(
+      n, {Eigen::Vector3d(100.0, 200.0, 300.0), Eigen::Vector3d(1.0, 1.0, 1.0)});
+  const SpatialChain chain(bodies, joints);
+  SpatialChainWorkspace ws(chain);
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(3 * n, 0.1);
+  const Eigen::VectorXd v = Eigen::VectorXd::Constant(3 * n, 0.2);
+  const Eigen::VectorXd none;
+  Eigen::VectorXd qdd(3 * n), tau(3 * n);
+  Eigen::MatrixXd h(3 * n, 3 * n);
+  const SpatialChainBase base =
+      SpatialChainBase::Slewing(Eigen::Matrix3d::Identity(), Eigen::Vector3d::UnitZ(), 0.3, 0.2, 0.1);
+  const SpatialPointForce forces[] = {{chain.Length(), Eigen::Vector3d(1e3, -2e3, 5e2)}};
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  EXPECT_EQ(Allocations([&] {
+              SpatialChainKinematics(chain, base, q, v, ws);
+              SpatialChainForwardDynamics(chain, ws, base, q, v, g, forces, none, qdd);
+              SpatialChainInverseDynamics(chain, ws, base, q, v, qdd, g, forces, tau);
+              SpatialChainMassMatrix(chain, ws, q, h);
+              SpatialChainKineticEnergy(chain, ws, base, q, v);
+            }),
+            0);
+  EXPECT_TRUE(qdd.allFinite());
 }
 
 }  // namespace
