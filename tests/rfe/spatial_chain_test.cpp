@@ -30,7 +30,8 @@ namespace rfekit::rfe {
 namespace {
 
 // Two O(n) recursions and a dense Cholesky solve of the same equations: round-off, amplified by
-// the condition of H (up to ~1e4 for the chains here).
+// the condition of H (~1e4 at n = 3, ~1e7 at n = 25 for these chains; measured relative errors
+// 2e-16 .. 5e-11, the largest at n = 25).
 constexpr double kRoundOff = 1e-10;
 
 std::vector<SpatialChainJoint> RandomJoints(int n, std::mt19937& rng) {
@@ -273,7 +274,8 @@ Eigen::VectorXd LagrangeAccelerations(const SpatialChain& chain, const Eigen::Ma
 }
 
 // The finite differences of H carry ~1e-10 relative error into the velocity products, amplified
-// by the condition of H: 1e-7 relative holds with a margin of ~100 (measured ~1e-9).
+// by the condition of H: 1e-7 relative holds with a margin of ~100 (measured 1e-13 at n = 1,
+// 2e-11 at n = 3, 7e-10 at n = 8).
 constexpr double kLagrangeAgreement = 1e-7;
 
 TEST(SpatialChain, ForwardDynamicsMatchesADenseLagrangianReference) {
@@ -349,9 +351,11 @@ TEST(SpatialChain, ArticulatedBodyEqualsMassMatrixAgainstNewtonEulerBias) {
       SpatialChainMassMatrix(chain, ws, q, h);
       SpatialChainBiasForces(chain, ws, base, q, v, g, forces, b);
       const Eigen::VectorXd want = h.llt().solve(tau - b);
-      EXPECT_LT((qdd - want).norm(), kRoundOff * want.norm()) << "n = " << n << ", " << trial;
+      EXPECT_LT((qdd - want).norm(), kRoundOff * want.norm())
+          << "n = " << n << ", trial " << trial << ": " << (qdd - want).norm() / want.norm();
       SpatialChainInverseDynamics(chain, ws, base, q, v, qdd, g, forces, tau_back);
-      EXPECT_LT((tau_back - tau).norm(), kRoundOff * (tau.norm() + b.norm())) << "n = " << n;
+      EXPECT_LT((tau_back - tau).norm(), kRoundOff * (tau.norm() + b.norm()))
+          << "n = " << n << ": " << (tau_back - tau).norm() / (tau.norm() + b.norm());
     }
   }
 }
@@ -532,10 +536,13 @@ TEST(SpatialChain, LinearisationEqualsFiniteDifferencesOfTheDynamics) {
     dv.col(k) = (ap - am) / (2 * kStep);
   }
   EXPECT_LT((m_inv * lin.mass - Eigen::MatrixXd::Identity(dofs, dofs)).norm(), 1e-10);
-  // Central differences: O(h^2) truncation ~1e-12 and round-off eps |q''| / h ~ 1e-10 relative.
+  // Central differences: O(h^2) truncation ~1e-12 and round-off eps |q''| / h ~ 1e-10 relative
+  // (measured 1.5e-11 for K, 3e-13 for D).
   constexpr double kFiniteDifference = 1e-7;
-  EXPECT_LT((-lin.mass * dq - lin.stiffness).norm(), kFiniteDifference * lin.stiffness.norm());
-  EXPECT_LT((-lin.mass * dv - lin.damping).norm(), kFiniteDifference * lin.damping.norm());
+  EXPECT_LT((-lin.mass * dq - lin.stiffness).norm(), kFiniteDifference * lin.stiffness.norm())
+      << (-lin.mass * dq - lin.stiffness).norm() / lin.stiffness.norm();
+  EXPECT_LT((-lin.mass * dv - lin.damping).norm(), kFiniteDifference * lin.damping.norm())
+      << (-lin.mass * dv - lin.damping).norm() / lin.damping.norm();
 }
 
 TEST(SpatialChain, OneBodyOnASphericalJointOscillatesAtSqrtCOverJ) {
