@@ -161,9 +161,10 @@ Eigen::Vector3d SpatialChainPointVelocity(const SpatialChain& chain,
                                           const SpatialChainWorkspace& ws, double x);
 
 // q'' (rad/s^2, 3n) by the O(n) articulated-body algorithm in 6-D spatial algebra (Featherstone,
-// Rigid Body Dynamics Algorithms, 2008, Table 7.1, with the multi-degree-of-freedom joint of
-// sec. 7.2), including the sde torques; the base motion and gravity enter as body 0's spatial
-// acceleration. gravity: m/s^2, world; tau: N m, 3n extra joint torques (generalised forces
+// Rigid Body Dynamics Algorithms, 2008, Table 7.1), its multi-freedom joint step written in the
+// form a spherical joint allows (S square: the joint passes no moment beyond the sde torques;
+// docs/rfe-model.md sec. 14 for why), including the sde torques; the base motion and gravity
+// enter as body 0's spatial acceleration. gravity: m/s^2, world; tau: N m, 3n extra joint torques (generalised forces
 // conjugate to the angles), or empty for none. Allocates nothing.
 void SpatialChainForwardDynamics(const SpatialChain& chain, SpatialChainWorkspace& ws,
                                  const SpatialChainBase& base,
