@@ -629,6 +629,49 @@ TEST(SpatialChain, BarSpunAboutTheVerticalFeelsTheCentrifugalMoment) {
   }
 }
 
+// A slewing foot (prescribed psi, psi', psi'') against the same motion made by a joint: chain B
+// is chain A with one more body in front, clamped with rotation T, whose joint turns A's body 0
+// about T e_z by phi3 = psi. The foot's motion then enters through the joint recursion instead of
+// the base terms, and B's Newton-Euler equations with B's accelerations [0, 0, psi'', q''_A] must
+// return A's joint torques at A's joints. Round-off (kRoundOff).
+TEST(SpatialChain, SlewingFootEqualsTheSameMotionThroughAJoint) {
+  std::mt19937 rng(13);
+  const int n = 5;
+  const SpatialChain a_chain = RandomChain(n, rng);
+  std::vector<SpatialChainBody> bodies = a_chain.Bodies();
+  bodies.insert(bodies.begin(), SpatialChainBody{0.0, 0.0, 0.0, Eigen::Vector3d::Zero()});
+  std::vector<SpatialChainJoint> joints = a_chain.Joints();
+  joints.insert(joints.begin(), SpatialChainJoint{});
+  const SpatialChain b_chain(bodies, joints);
+  SpatialChainWorkspace wa(a_chain), wb(b_chain);
+  const Eigen::Matrix3d tilt = RandomRotation(rng);
+  const double psi = 0.7, psi_dot = 1.3, psi_ddot = -2.1;
+  const SpatialChainBase a_base = SpatialChainBase::Slewing(tilt, tilt.col(2), psi, psi_dot,
+                                                            psi_ddot, Eigen::Vector3d(1, 2, 3));
+  SpatialChainBase b_base;
+  b_base.rotation = tilt;
+  b_base.position = a_base.position;
+  const Eigen::VectorXd q = RandomAngles(n, rng, 0.8), v = RandomAngles(n, rng, 1.5);
+  const Eigen::VectorXd tau = RandomAngles(n, rng, 50.0);
+  const Eigen::Vector3d g(0.3, -0.2, -9.81);
+  const std::vector<SpatialPointForce> a_forces = {{a_chain.Length(), Eigen::Vector3d(20, -5, 9)}};
+  Eigen::VectorXd qdd(3 * n);
+  SpatialChainForwardDynamics(a_chain, wa, a_base, q, v, g, a_forces, tau, qdd);
+  Eigen::VectorXd qb(3 * n + 3), vb(3 * n + 3), ab(3 * n + 3), tau_b(3 * n + 3);
+  qb << 0.0, 0.0, psi, q;
+  vb << 0.0, 0.0, psi_dot, v;
+  ab << 0.0, 0.0, psi_ddot, qdd;
+  SpatialChainInverseDynamics(b_chain, wb, b_base, qb, vb, ab, g, a_forces, tau_b);
+  EXPECT_LT((tau_b.tail(3 * n) - tau).norm(), kRoundOff * tau.norm())
+      << (tau_b.tail(3 * n) - tau).norm() / tau.norm();
+  // Both place the tip at the same point.
+  SpatialChainKinematics(a_chain, a_base, q, v, wa);
+  SpatialChainKinematics(b_chain, b_base, qb, vb, wb);
+  EXPECT_LT((wa.joint[n + 1] - wb.joint[n + 2]).norm(), 1e-13 * a_chain.Length());
+  EXPECT_LT((wa.joint_velocity[n + 1] - wb.joint_velocity[n + 2]).norm(),
+            1e-13 * wa.joint_velocity[n + 1].norm());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Input checks and the joint's own functions.
 
