@@ -30,8 +30,7 @@ rfekit::rfe::SpatialChain Boom(int n) {
 }
 
 struct Fixture {
-  explicit Fixture(int n)
-      : chain(Boom(n)), ws(chain), q(3 * n), v(3 * n), qdd(3 * n) {
+  explicit Fixture(int n) : chain(Boom(n)), ws(chain), q(3 * n), v(3 * n), qdd(3 * n) {
     for (int k = 0; k < n; ++k) {
       q.segment<3>(3 * k) = Eigen::Vector3d(1e-3, -2e-3, 3e-3);
       v.segment<3>(3 * k) = Eigen::Vector3d(1e-2, 2e-2, -1e-2);
@@ -90,7 +89,10 @@ void BM_SpatialChainMassMatrixSolve(benchmark::State& state) {
 
 BENCHMARK(BM_SpatialChainForwardDynamics)->Arg(20)->Arg(100)->Arg(500)->Complexity(benchmark::oN);
 BENCHMARK(BM_SpatialChainInverseDynamics)->Arg(20)->Arg(100)->Arg(500)->Complexity(benchmark::oN);
-BENCHMARK(BM_SpatialChainMassMatrixSolve)->Arg(20)->Arg(100)->Arg(500)
+BENCHMARK(BM_SpatialChainMassMatrixSolve)
+    ->Arg(20)
+    ->Arg(100)
+    ->Arg(500)
     ->Complexity(benchmark::oNCubed);
 
 }  // namespace

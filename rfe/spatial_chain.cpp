@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -188,9 +189,8 @@ Vector6d Angular(const Eigen::Vector3d& w) {
 }  // namespace
 
 SpatialChainBase SpatialChainBase::Slewing(const Eigen::Matrix3d& mount,
-                                           const Eigen::Vector3d& axis, double psi,
-                                           double psi_dot, double psi_ddot,
-                                           const Eigen::Vector3d& position) {
+                                           const Eigen::Vector3d& axis, double psi, double psi_dot,
+                                           double psi_ddot, const Eigen::Vector3d& position) {
   SpatialChainBase base;
   const Eigen::Vector3d unit = axis.normalized();
   base.rotation = Eigen::AngleAxisd(psi, unit).toRotationMatrix() * mount;
@@ -204,8 +204,8 @@ SpatialChain::SpatialChain(std::vector<SpatialChainBody> bodies,
                            std::vector<SpatialChainJoint> joints)
     : bodies_(std::move(bodies)), joints_(std::move(joints)) {
   if (bodies_.empty() || joints_.size() + 1 != bodies_.size()) {
-    throw std::invalid_argument("SpatialChain: " + std::to_string(bodies_.size()) +
-                                " bodies and " + std::to_string(joints_.size()) +
+    throw std::invalid_argument("SpatialChain: " + std::to_string(bodies_.size()) + " bodies and " +
+                                std::to_string(joints_.size()) +
                                 " joints, expected n + 1 >= 1 bodies and n joints (joint k at "
                                 "the proximal end of body k)");
   }
@@ -295,8 +295,7 @@ SpatialChainWorkspace::SpatialChainWorkspace(const SpatialChain& chain)
 
 void SpatialChainKinematics(const SpatialChain& chain, const SpatialChainBase& base,
                             const Eigen::Ref<const Eigen::VectorXd>& q,
-                            const Eigen::Ref<const Eigen::VectorXd>& v,
-                            SpatialChainWorkspace& ws) {
+                            const Eigen::Ref<const Eigen::VectorXd>& v, SpatialChainWorkspace& ws) {
   Kinematics(chain, base, q, &v, ws);
 }
 
@@ -309,18 +308,14 @@ Eigen::Vector3d SpatialChainPointPosition(const SpatialChain& chain,
 Eigen::Vector3d SpatialChainPointVelocity(const SpatialChain& chain,
                                           const SpatialChainWorkspace& ws, double x) {
   const int i = chain.BodyIndexAt(x);
-  return ws.joint_velocity[i] +
-         ws.omega[i].cross((x - chain.BodyStart(i)) * ws.rotation[i].col(0));
+  return ws.joint_velocity[i] + ws.omega[i].cross((x - chain.BodyStart(i)) * ws.rotation[i].col(0));
 }
 
-void SpatialChainForwardDynamics(const SpatialChain& chain, SpatialChainWorkspace& ws,
-                                 const SpatialChainBase& base,
-                                 const Eigen::Ref<const Eigen::VectorXd>& q,
-                                 const Eigen::Ref<const Eigen::VectorXd>& v,
-                                 const Eigen::Vector3d& gravity,
-                                 std::span<const SpatialPointForce> forces,
-                                 const Eigen::Ref<const Eigen::VectorXd>& tau,
-                                 Eigen::Ref<Eigen::VectorXd> qdd) {
+void SpatialChainForwardDynamics(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
+    const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+    const Eigen::Vector3d& gravity, std::span<const SpatialPointForce> forces,
+    const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd) {
   const int nb = ws.bodies;
   CheckSize("q", q.size(), chain.Dofs());
   CheckSize("v", v.size(), chain.Dofs());
@@ -393,7 +388,7 @@ void SpatialChainForwardDynamics(const SpatialChain& chain, SpatialChainWorkspac
     // m = S^-T Q: solve S^T m = Q (S^T is 3 x 3, det = cos phi2).
     const Eigen::Vector3d moment = ws.subspace[i].transpose().partialPivLu().solve(generalised);
     ws.u_vec[i] = moment - ws.bias_force[i].head<3>();  // m - p_rot
-    if (i == 1) continue;  // body 0 is prescribed: nothing to pass on
+    if (i == 1) continue;                               // body 0 is prescribed: nothing to pass on
     Eigen::Matrix3d lin = ia.bottomRightCorner<3, 3>() - ia.bottomLeftCorner<3, 3>() * k_mat;
     lin = 0.5 * (lin + lin.transpose()).eval();
     Vector6d pa;
@@ -428,14 +423,11 @@ void SpatialChainForwardDynamics(const SpatialChain& chain, SpatialChainWorkspac
   }
 }
 
-void SpatialChainInverseDynamics(const SpatialChain& chain, SpatialChainWorkspace& ws,
-                                 const SpatialChainBase& base,
-                                 const Eigen::Ref<const Eigen::VectorXd>& q,
-                                 const Eigen::Ref<const Eigen::VectorXd>& v,
-                                 const Eigen::Ref<const Eigen::VectorXd>& a,
-                                 const Eigen::Vector3d& gravity,
-                                 std::span<const SpatialPointForce> forces,
-                                 Eigen::Ref<Eigen::VectorXd> tau) {
+void SpatialChainInverseDynamics(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
+    const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+    const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Vector3d& gravity,
+    std::span<const SpatialPointForce> forces, Eigen::Ref<Eigen::VectorXd> tau) {
   const int nb = ws.bodies;
   CheckSize("a", a.size(), chain.Dofs());
   CheckSize("tau", tau.size(), chain.Dofs());
@@ -450,9 +442,9 @@ void SpatialChainInverseDynamics(const SpatialChain& chain, SpatialChainWorkspac
   for (int i = 0; i < nb; ++i) {
     if (i > 0) {
       const Eigen::Vector3d w_joint = ws.rotation[i] * (ws.subspace[i] * Rate(v, i));
-      ws.alpha[i] = ws.alpha[i - 1] + ws.omega[i].cross(w_joint) +
-                    ws.rotation[i] * (ws.subspace[i] * a.segment<3>(3 * (i - 1)) +
-                                      ws.subspace_rate[i]);
+      ws.alpha[i] =
+          ws.alpha[i - 1] + ws.omega[i].cross(w_joint) +
+          ws.rotation[i] * (ws.subspace[i] * a.segment<3>(3 * (i - 1)) + ws.subspace_rate[i]);
     }
     const Eigen::Vector3d d = ws.joint[i + 1] - ws.joint[i];
     ws.joint_acc[i + 1] =
@@ -466,8 +458,8 @@ void SpatialChainInverseDynamics(const SpatialChain& chain, SpatialChainWorkspac
     const SpatialChainBody& body = bodies[k];
     const Eigen::Matrix3d& r = ws.rotation[k];
     const Eigen::Vector3d c = ws.centroid[k] - ws.joint[k];
-    const Eigen::Vector3d acc_c = ws.joint_acc[k] + ws.alpha[k].cross(c) +
-                                  ws.omega[k].cross(ws.omega[k].cross(c));
+    const Eigen::Vector3d acc_c =
+        ws.joint_acc[k] + ws.alpha[k].cross(c) + ws.omega[k].cross(ws.omega[k].cross(c));
     const Eigen::Vector3d inertial = body.mass * (acc_c - gravity);
     const Eigen::Matrix3d inertia_w = r * body.inertia.asDiagonal() * r.transpose();
     const Eigen::Vector3d d = ws.joint[k + 1] - ws.joint[k];

@@ -28,16 +28,16 @@
 namespace rfekit::rfe {
 
 // One rigid body of the chain (an rfe), in its own frame.
-struct SpatialChainBody {     // body frame: origin at its proximal joint, x along the undeformed axis,
-  double length = 0.0;        // m, proximal joint -> distal joint (or tip) along body x, >= 0
-  double mass = 0.0;          // kg, >= 0
-  double centroid = 0.0;      // m, centre of mass on body x from the proximal joint
+struct SpatialChainBody {  // body frame: origin at its proximal joint, x along the undeformed axis,
+  double length = 0.0;     // m, proximal joint -> distal joint (or tip) along body x, >= 0
+  double mass = 0.0;       // kg, >= 0
+  double centroid = 0.0;   // m, centre of mass on body x from the proximal joint
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // kg m^2, principal centroidal inertias
                                                       // about body x, y, z, >= 0
 };
 
 // One spherical joint (an sde) with three rotational springs-dampers.
-struct SpatialChainJoint {    // at the proximal end of body k (k = 1..n)
+struct SpatialChainJoint {                              // at the proximal end of body k (k = 1..n)
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();  // N m/rad about x (torsion), y (lateral
                                                         // bending), z (luffing bending), >= 0
   Eigen::Vector3d damping = Eigen::Vector3d::Zero();    // N m s/rad, >= 0
@@ -51,13 +51,13 @@ struct SpatialPointForce {
 
 // The prescribed motion of body 0 (the foot piece), world frame. Defaults: clamped, unrotated.
 struct SpatialChainBase {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();    // -, R_W0 (body 0 axes in world)
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();        // m, the foot point (joint 0)
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();          // -, R_W0 (body 0 axes in world)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();              // m, the foot point (joint 0)
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();      // rad/s, of body 0
   Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();  // rad/s^2, of body 0
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();        // m/s, of the foot point
-  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();    // m/s^2, of the foot point
-                                                             // (classical: d/dt of velocity)
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();              // m/s, of the foot point
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();          // m/s^2, of the foot point
+                                                                   // (classical: d/dt of velocity)
 
   // A slewing upper structure: body 0 mounted with rotation `mount` (R_W0 at psi = 0) on a
   // turntable that turns about the world unit vector `axis` (e.g. vertical) by psi (rad), at
@@ -164,27 +164,21 @@ Eigen::Vector3d SpatialChainPointVelocity(const SpatialChain& chain,
 // Rigid Body Dynamics Algorithms, 2008, Table 7.1), its multi-freedom joint step written in the
 // form a spherical joint allows (S square: the joint passes no moment beyond the sde torques;
 // docs/rfe-model.md sec. 14 for why), including the sde torques; the base motion and gravity
-// enter as body 0's spatial acceleration. gravity: m/s^2, world; tau: N m, 3n extra joint torques (generalised forces
-// conjugate to the angles), or empty for none. Allocates nothing.
-void SpatialChainForwardDynamics(const SpatialChain& chain, SpatialChainWorkspace& ws,
-                                 const SpatialChainBase& base,
-                                 const Eigen::Ref<const Eigen::VectorXd>& q,
-                                 const Eigen::Ref<const Eigen::VectorXd>& v,
-                                 const Eigen::Vector3d& gravity,
-                                 std::span<const SpatialPointForce> forces,
-                                 const Eigen::Ref<const Eigen::VectorXd>& tau,
-                                 Eigen::Ref<Eigen::VectorXd> qdd);
+// enter as body 0's spatial acceleration. gravity: m/s^2, world; tau: N m, 3n extra joint torques
+// (generalised forces conjugate to the angles), or empty for none. Allocates nothing.
+void SpatialChainForwardDynamics(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
+    const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+    const Eigen::Vector3d& gravity, std::span<const SpatialPointForce> forces,
+    const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd);
 
 // tau = H(q) a + b(q, v, base) (N m, 3n) by the recursive Newton-Euler equations in the world
 // frame (an independent route from the articulated-body algorithm), O(n). Allocates nothing.
-void SpatialChainInverseDynamics(const SpatialChain& chain, SpatialChainWorkspace& ws,
-                                 const SpatialChainBase& base,
-                                 const Eigen::Ref<const Eigen::VectorXd>& q,
-                                 const Eigen::Ref<const Eigen::VectorXd>& v,
-                                 const Eigen::Ref<const Eigen::VectorXd>& a,
-                                 const Eigen::Vector3d& gravity,
-                                 std::span<const SpatialPointForce> forces,
-                                 Eigen::Ref<Eigen::VectorXd> tau);
+void SpatialChainInverseDynamics(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
+    const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+    const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Vector3d& gravity,
+    std::span<const SpatialPointForce> forces, Eigen::Ref<Eigen::VectorXd> tau);
 
 // Bias b(q, v, base) = SpatialChainInverseDynamics with a = 0 (N m, 3n).
 void SpatialChainBiasForces(const SpatialChain& chain, SpatialChainWorkspace& ws,

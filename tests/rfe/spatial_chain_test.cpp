@@ -8,7 +8,8 @@
 //      dampers;
 //  (e) the linearisation against finite differences of the nonlinear dynamics, and the
 //      small-oscillation frequencies sqrt(c / J) of one body on a spherical joint;
-//  (f) a bar spun about an axis perpendicular to its joint's: the centrifugal moment in closed form.
+//  (f) a bar spun about an axis perpendicular to its joint's: the centrifugal moment in closed
+//  form.
 #include "rfe/spatial_chain.h"
 
 #include <algorithm>
@@ -92,8 +93,8 @@ SpatialChain FromPlanar(const RfeModel& model) {
   }
   std::vector<SpatialChainJoint> joints;
   for (const SpringDampingElement& s : model.Sdes()) {
-    joints.push_back({Eigen::Vector3d(3e7, 2e8, s.stiffness),
-                      Eigen::Vector3d(1e4, 2e4, s.damping)});
+    joints.push_back(
+        {Eigen::Vector3d(3e7, 2e8, s.stiffness), Eigen::Vector3d(1e4, 2e4, s.damping)});
   }
   return SpatialChain(bodies, joints);
 }
@@ -126,9 +127,8 @@ TEST(SpatialChain, InPlaneMotionEqualsThePlanarChain) {
                                                       Eigen::Vector3d::UnitZ(), q[0], v[0], qdd0);
     base.acceleration = a_base;
     const Eigen::Vector3d g(0.4, -9.81, 0.0);
-    const std::vector<PointForce> planar_forces = {{30.0, {-2e4, 3e4}},
-                                                   {model.Sdes()[4].x, {5e3, 1e3}},
-                                                   {7.3, {0.0, -2e3}}};
+    const std::vector<PointForce> planar_forces = {
+        {30.0, {-2e4, 3e4}}, {model.Sdes()[4].x, {5e3, 1e3}}, {7.3, {0.0, -2e3}}};
     std::vector<SpatialPointForce> forces;
     for (const PointForce& f : planar_forces) {
       forces.push_back({f.x, Eigen::Vector3d(f.force.x(), f.force.y(), 0.0)});
@@ -146,7 +146,8 @@ TEST(SpatialChain, InPlaneMotionEqualsThePlanarChain) {
     SpatialChainForwardDynamics(chain, ws, base, qs, vs, g, forces, Eigen::VectorXd(), qdd);
     const double scale = qdd_planar.tail(n).norm();
     for (int k = 1; k <= n; ++k) {
-      EXPECT_NEAR(qdd[3 * (k - 1) + 2], qdd_planar[k], kPlanarAgreement * scale) << trial << " " << k;
+      EXPECT_NEAR(qdd[3 * (k - 1) + 2], qdd_planar[k], kPlanarAgreement * scale)
+          << trial << " " << k;
       // In-plane motion stays in the plane: no torsion, no lateral bending.
       EXPECT_NEAR(qdd[3 * (k - 1)], 0.0, kPlanarAgreement * scale) << trial << " " << k;
       EXPECT_NEAR(qdd[3 * (k - 1) + 1], 0.0, kPlanarAgreement * scale) << trial << " " << k;
@@ -244,9 +245,9 @@ Eigen::VectorXd LagrangeAccelerations(const SpatialChain& chain, const Eigen::Ma
   const int dofs = chain.Dofs();
   const double h = kLagrangeStep;
   const Eigen::MatrixXd hm = ReferenceMassMatrix(chain, r0, q);
-  const Eigen::VectorXd hdot_v = (ReferenceMassMatrix(chain, r0, q + h * v) -
-                                  ReferenceMassMatrix(chain, r0, q - h * v)) *
-                                 v / (2 * h);
+  const Eigen::VectorXd hdot_v =
+      (ReferenceMassMatrix(chain, r0, q + h * v) - ReferenceMassMatrix(chain, r0, q - h * v)) * v /
+      (2 * h);
   Eigen::VectorXd grad(dofs);
   for (int k = 0; k < dofs; ++k) {
     Eigen::VectorXd qp = q, qm = q;
@@ -288,7 +289,7 @@ TEST(SpatialChain, ForwardDynamicsMatchesADenseLagrangianReference) {
       const Eigen::Matrix3d r0 = RandomRotation(rng);
       SpatialChainBase base;
       base.rotation = r0;
-      base.position = Eigen::Vector3d(1.0, -2.0, 0.5);  // a constant offset changes nothing
+      base.position = Eigen::Vector3d(1.0, -2.0, 0.5);      // a constant offset changes nothing
       const Eigen::VectorXd q = RandomAngles(n, rng, 0.9);  // large 3-D rotations
       const Eigen::VectorXd v = RandomAngles(n, rng, 2.0);
       const Eigen::VectorXd tau = RandomAngles(n, rng, 50.0);
@@ -390,8 +391,7 @@ TEST(SpatialChain, PointForcesEnterAsJacobianTransposed) {
   Eigen::VectorXd with_force(dofs), with_torque(dofs);
   const Eigen::Vector3d g(0.0, 0.0, -9.81);
   SpatialChainForwardDynamics(chain, ws, base, q, v, g, {&f, 1}, Eigen::VectorXd(), with_force);
-  SpatialChainForwardDynamics(chain, ws, base, q, v, g, {}, jac.transpose() * f.force,
-                              with_torque);
+  SpatialChainForwardDynamics(chain, ws, base, q, v, g, {}, jac.transpose() * f.force, with_torque);
   EXPECT_LT((with_force - with_torque).norm(), 1e-8 * with_force.norm());
 }
 
@@ -430,11 +430,10 @@ void Rk4Step(const SpatialChain& chain, SpatialChainWorkspace& ws, const Spatial
   SpatialChainForwardDynamics(chain, ws, base, q3, v3, g, {}, none, a3);
   const Eigen::VectorXd q4 = s.q + dt * v3, v4 = s.v + dt * a3;
   SpatialChainForwardDynamics(chain, ws, base, q4, v4, g, {}, none, a4);
-  s.dissipated += dt / 6.0 *
-                  (SpatialChainDissipationPower(chain, s.v) +
-                   2 * SpatialChainDissipationPower(chain, v2) +
-                   2 * SpatialChainDissipationPower(chain, v3) +
-                   SpatialChainDissipationPower(chain, v4));
+  s.dissipated +=
+      dt / 6.0 *
+      (SpatialChainDissipationPower(chain, s.v) + 2 * SpatialChainDissipationPower(chain, v2) +
+       2 * SpatialChainDissipationPower(chain, v3) + SpatialChainDissipationPower(chain, v4));
   s.q += dt / 6.0 * (s.v + 2 * v2 + 2 * v3 + v4);
   s.v += dt / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4);
 }
@@ -442,8 +441,7 @@ void Rk4Step(const SpatialChain& chain, SpatialChainWorkspace& ws, const Spatial
 double Energy(const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
               const Eigen::Vector3d& g, const ChainState& s) {
   return SpatialChainKineticEnergy(chain, ws, base, s.q, s.v) +
-         SpatialChainGravityEnergy(chain, ws, base, s.q, g) +
-         SpatialChainElasticEnergy(chain, s.q);
+         SpatialChainGravityEnergy(chain, ws, base, s.q, g) + SpatialChainElasticEnergy(chain, s.q);
 }
 
 // A soft 4-joint chain, its foot tilted, released bent and twisted under gravity: a 3-D swing
@@ -452,8 +450,8 @@ double MaxEnergyDrift(const SpatialChain& chain, double dt, double seconds, doub
                       double* dissipated = nullptr) {
   SpatialChainWorkspace ws(chain);
   SpatialChainBase base;
-  base.rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1.0, 2.0, 0.5).normalized())
-                      .toRotationMatrix();
+  base.rotation =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
   const Eigen::Vector3d g(0.0, 0.0, -9.81);
   ChainState s{Eigen::VectorXd::Zero(chain.Dofs()), Eigen::VectorXd::Zero(chain.Dofs())};
   for (int k = 0; k < chain.JointCount(); ++k) {
@@ -682,10 +680,9 @@ TEST(SpatialChain, JointSubspaceMapsEulerRatesToRelativeAngularVelocity) {
     const Eigen::Vector3d phi = RandomAngles(1, rng, 1.2), rate = RandomAngles(1, rng, 1.0);
     const double h = 1e-6;
     const Eigen::Matrix3d r = SpatialJointRotation(phi);
-    const Eigen::Matrix3d w = r.transpose() *
-                              (SpatialJointRotation(phi + h * rate) -
-                               SpatialJointRotation(phi - h * rate)) /
-                              (2 * h);
+    const Eigen::Matrix3d w =
+        r.transpose() *
+        (SpatialJointRotation(phi + h * rate) - SpatialJointRotation(phi - h * rate)) / (2 * h);
     const Eigen::Vector3d omega(w(2, 1), w(0, 2), w(1, 0));
     EXPECT_LT((SpatialJointSubspace(phi) * rate - omega).norm(), 1e-9) << trial;
   }
@@ -702,15 +699,22 @@ TEST(SpatialChain, InvalidInputIsRejectedWithTheField) {
   };
   const SpatialChainBody body{1.0, 1.0, 0.5, Eigen::Vector3d(0.1, 0.1, 0.1)};
   const SpatialChainJoint joint{Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 0, 0)};
-  EXPECT_NE(message([&] { SpatialChain({body, body}, {}); }).find("2 bodies and 0 joints"), std::string::npos);
+  EXPECT_NE(message([&] {
+              SpatialChain({body, body}, {});
+            }).find("2 bodies and 0 joints"),
+            std::string::npos);
   EXPECT_NE(message([&] { SpatialChain({}, {}); }).find("0 bodies"), std::string::npos);
   SpatialChainBody bad = body;
   bad.mass = -2.0;
-  EXPECT_NE(message([&] { SpatialChain({body, bad}, {joint}); }).find("bodies.mass of 1"),
+  EXPECT_NE(message([&] {
+              SpatialChain({body, bad}, {joint});
+            }).find("bodies.mass of 1"),
             std::string::npos);
   SpatialChainJoint bad_joint = joint;
   bad_joint.damping.y() = std::nan("");
-  EXPECT_NE(message([&] { SpatialChain({body, body}, {bad_joint}); }).find("joints.damping of 0"),
+  EXPECT_NE(message([&] {
+              SpatialChain({body, body}, {bad_joint});
+            }).find("joints.damping of 0"),
             std::string::npos);
   const SpatialChain chain({body, body}, {joint});
   EXPECT_NE(message([&] { chain.BodyIndexAt(2.5); }).find("outside the chain"), std::string::npos);
