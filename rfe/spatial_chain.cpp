@@ -10,7 +10,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 
 namespace rfekit::rfe {
 namespace {
@@ -62,6 +61,10 @@ void JointTerms(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3
   Eigen::Matrix3d& s = ws.subspace[k];
   s << 1.0, 0.0, -sb, 0.0, ca, sa * cb, 0.0, -sa, ca * cb;
   ws.subspace_rate[k] = SubspaceRate(ca, sa, cb, sb, rate);
+  // S^-1 in closed form (det S = cos b; the ZYX singularity at b = +-pi/2 makes it infinite):
+  // rows [1, sa tb, ca tb], [0, ca, -sa], [0, sa / cb, ca / cb].
+  const double inv_cb = 1.0 / cb, tb = sb * inv_cb;
+  ws.subspace_inv[k] << 1.0, sa * tb, ca * tb, 0.0, ca, -sa, 0.0, sa * inv_cb, ca * inv_cb;
 }
 
 Eigen::Vector3d Rate(const Eigen::Ref<const Eigen::VectorXd>& v, int k) {
@@ -279,6 +282,7 @@ SpatialChainWorkspace::SpatialChainWorkspace(const SpatialChain& chain)
       centroid_velocity(bodies),
       rel_rotation(bodies, Eigen::Matrix3d::Identity()),
       subspace(bodies, Eigen::Matrix3d::Identity()),
+      subspace_inv(bodies, Eigen::Matrix3d::Identity()),
       subspace_rate(bodies, Eigen::Vector3d::Zero()),
       ext_force(bodies),
       ext_moment(bodies),
@@ -385,8 +389,8 @@ void SpatialChainForwardDynamics(
     Eigen::Vector3d generalised =
         -joint.stiffness.cwiseProduct(phi) - joint.damping.cwiseProduct(rate);
     if (tau.size() != 0) generalised += tau.segment<3>(3 * (i - 1));
-    // m = S^-T Q: solve S^T m = Q (S^T is 3 x 3, det = cos phi2).
-    const Eigen::Vector3d moment = ws.subspace[i].transpose().partialPivLu().solve(generalised);
+    // m = S^-T Q (the joint moment whose generalised force is Q = S^T m).
+    const Eigen::Vector3d moment = ws.subspace_inv[i].transpose() * generalised;
     ws.u_vec[i] = moment - ws.bias_force[i].head<3>();  // m - p_rot
     if (i == 1) continue;                               // body 0 is prescribed: nothing to pass on
     Eigen::Matrix3d lin = ia.bottomRightCorner<3, 3>() - ia.bottomLeftCorner<3, 3>() * k_mat;
@@ -416,8 +420,7 @@ void SpatialChainForwardDynamics(
     ai += ws.bias_acc[i];
     const Eigen::Vector3d alpha =
         ws.d_inv[i] * ws.u_vec[i] - ws.u_mat[i].topRows<3>() * ai.tail<3>();
-    qdd.segment<3>(3 * (i - 1)) =
-        ws.subspace[i].partialPivLu().solve(Eigen::Vector3d(alpha - ai.head<3>()));
+    qdd.segment<3>(3 * (i - 1)) = ws.subspace_inv[i] * (alpha - ai.head<3>());
     ai.head<3>() = alpha;
     ws.acc[i] = ai;
   }

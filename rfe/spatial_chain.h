@@ -121,10 +121,11 @@ struct SpatialChainWorkspace {
   std::vector<Eigen::Vector3d> centroid;           // m (n+1)
   std::vector<Eigen::Vector3d> centroid_velocity;  // m/s (n+1)
 
-  // Per joint k, stored at index k (index 0 unused): R_{k-1,k}, S_k and S_k' phi_k' (rad/s^2,
-  // body k axes; the derivative of S along the motion times the rates).
+  // Per joint k, stored at index k (index 0 unused): R_{k-1,k}, S_k, S_k^-1 and S_k' phi_k'
+  // (rad/s^2, body k axes; the derivative of S along the motion times the rates).
   std::vector<Eigen::Matrix3d> rel_rotation;
   std::vector<Eigen::Matrix3d> subspace;
+  std::vector<Eigen::Matrix3d> subspace_inv;  // S_k^-1
   std::vector<Eigen::Vector3d> subspace_rate;
 
   // Applied point forces gathered per body: resultant (N) and moment about the body's joint
