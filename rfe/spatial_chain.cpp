@@ -291,9 +291,9 @@ SpatialChainWorkspace::SpatialChainWorkspace(const SpatialChain& chain)
       bias_force(bodies),
       acc(bodies),
       inertia_a(bodies),
-      u_mat(bodies),
-      d_inv(bodies),
-      u_vec(bodies),
+      a_inv_b(bodies),
+      a_inv(bodies),
+      moment_u(bodies),
       alpha(bodies),
       joint_acc(bodies + 1) {}
 
@@ -346,7 +346,7 @@ void SpatialChainForwardDynamics(
     Vector6d vi = ApplyMotion(ws.rel_rotation[i], bodies[i - 1].length, ws.velocity[i - 1]);
     vi.head<3>() += w_joint;
     ws.velocity[i] = vi;
-    // c_i = [S' phi'; 0] + v_i x_m [S phi'; 0] (RBDA eq. 7.21 with c_J = S' phi').
+    // c_i = [S' phi'; 0] + v_i x_m [S phi'; 0] (Featherstone 2008, Table 7.1, with c_J = S' phi').
     ws.bias_acc[i] = Angular(ws.subspace_rate[i]) + CrossMotion(vi, Angular(w_joint));
     ws.inertia_a[i] = BodyInertia(bodies[i]);
     ws.bias_force[i] = CrossForce(vi, ws.inertia_a[i] * vi);
@@ -364,15 +364,16 @@ void SpatialChainForwardDynamics(
   }
 
   // Pass 2 (tip to foot): articulated inertias and bias forces. The spherical joint's S is
-  // square and invertible, so the general multi-freedom step (RBDA eq. 7.40-7.42,
-  // IA - U D^-1 U^T with D = S^T A S) reduces to a form in which S does not appear: with
+  // square and invertible, so the general multi-freedom step of Featherstone's Table 7.1
+  // (IA - U D^-1 U^T with U = IA [S; 0], D = S^T A S) reduces to a form in which S does not appear: with
   // IA = [[A, B], [B^T, C]] (A rotational, about the joint) the joint passes no moment beyond
   // its sde torques, and
   //   Ia = [[0, 0], [0, C - B^T A^-1 B]],   pa = [m; p_lin + Ia_lin c_lin + (A^-1 B)^T (m - p_rot)]
   // with m = S^-T (tau - c phi - d phi') the joint moment in body axes (the generalised force
   // conjugate to phi is S^T m). Written this way the rotational rows of Ia are zero exactly: the
-  // general form leaves round-off there, and a test chain of 40 bodies amplified it to a relative
-  // error of 1e-3 in q'' (docs/rfe-model.md sec. 14).
+  // general form leaves round-off there, which the recursion amplified from body to body (a
+  // relative residual of 1e-2 at n = 20 and O(1) at n = 25 on random bent chains;
+  // docs/rfe-model.md sec. 14).
   for (int i = nb - 1; i >= 1; --i) {
     const Matrix6d& ia = ws.inertia_a[i];
     const Eigen::Matrix3d a_rot = ia.topLeftCorner<3, 3>();
@@ -380,9 +381,9 @@ void SpatialChainForwardDynamics(
     // about the joint, all > 0 (checked by SpatialChain), and the articulated rest adds a
     // positive semidefinite part.
     const Eigen::LLT<Eigen::Matrix3d> llt(a_rot);
-    ws.d_inv[i] = llt.solve(Eigen::Matrix3d::Identity());  // A^-1
+    ws.a_inv[i] = llt.solve(Eigen::Matrix3d::Identity());  // A^-1
     const Eigen::Matrix3d k_mat = llt.solve(Eigen::Matrix3d(ia.topRightCorner<3, 3>()));
-    ws.u_mat[i].topRows<3>() = k_mat;  // A^-1 B (the bottom rows unused)
+    ws.a_inv_b[i] = k_mat;
     const SpatialChainJoint& joint = joints[i - 1];
     const Eigen::Vector3d rate = Rate(v, i);
     const Eigen::Vector3d phi = q.segment<3>(3 * (i - 1));
@@ -391,14 +392,14 @@ void SpatialChainForwardDynamics(
     if (tau.size() != 0) generalised += tau.segment<3>(3 * (i - 1));
     // m = S^-T Q (the joint moment whose generalised force is Q = S^T m).
     const Eigen::Vector3d moment = ws.subspace_inv[i].transpose() * generalised;
-    ws.u_vec[i] = moment - ws.bias_force[i].head<3>();  // m - p_rot
+    ws.moment_u[i] = moment - ws.bias_force[i].head<3>();  // m - p_rot
     if (i == 1) continue;                               // body 0 is prescribed: nothing to pass on
     Eigen::Matrix3d lin = ia.bottomRightCorner<3, 3>() - ia.bottomLeftCorner<3, 3>() * k_mat;
     lin = 0.5 * (lin + lin.transpose()).eval();
     Vector6d pa;
     pa.head<3>() = moment;
     pa.tail<3>() = ws.bias_force[i].tail<3>() + lin * ws.bias_acc[i].tail<3>() +
-                   k_mat.transpose() * ws.u_vec[i];
+                   k_mat.transpose() * ws.moment_u[i];
     // Parent += X^T [[0, 0], [0, L]] X with X = [[E, 0], [-E p x, E]]: with L' = E^T L E and
     // P = p x, the blocks are [[-P L' P, P L'], [-L' P, L']].
     const Eigen::Matrix3d& r = ws.rel_rotation[i];  // E^T
@@ -419,7 +420,7 @@ void SpatialChainForwardDynamics(
     Vector6d ai = ApplyMotion(ws.rel_rotation[i], bodies[i - 1].length, ws.acc[i - 1]);
     ai += ws.bias_acc[i];
     const Eigen::Vector3d alpha =
-        ws.d_inv[i] * ws.u_vec[i] - ws.u_mat[i].topRows<3>() * ai.tail<3>();
+        ws.a_inv[i] * ws.moment_u[i] - ws.a_inv_b[i] * ai.tail<3>();
     qdd.segment<3>(3 * (i - 1)) = ws.subspace_inv[i] * (alpha - ai.head<3>());
     ai.head<3>() = alpha;
     ws.acc[i] = ai;
@@ -506,7 +507,7 @@ void SpatialChainMassMatrix(const SpatialChain& chain, SpatialChainWorkspace& ws
   // Composite inertias tip to foot; H_kk = S^T Ic_k S, then the force F = Ic_k S carried to each
   // ancestor j gives H_jk = S_j^T F (F's angular rows: S has no linear part).
   for (int k = nb - 1; k >= 1; --k) {
-    Matrix63d force = ws.inertia_a[k].leftCols<3>() * ws.subspace[k];
+    Eigen::Matrix<double, 6, 3> force = ws.inertia_a[k].leftCols<3>() * ws.subspace[k];
     const int ck = 3 * (k - 1);
     h.block<3, 3>(ck, ck) = ws.subspace[k].transpose() * force.topRows<3>();
     for (int j = k; j > 1; --j) {

@@ -105,7 +105,6 @@ Eigen::Matrix3d SpatialJointSubspace(const Eigen::Vector3d& phi);
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
-using Matrix63d = Eigen::Matrix<double, 6, 3>;
 
 // Scratch and results of the chain algorithms, sized once from the chain. The kinematic fields
 // hold what the last algorithm called computed (every algorithm refreshes those it uses).
@@ -139,9 +138,10 @@ struct SpatialChainWorkspace {
   std::vector<Vector6d> acc;         // spatial accelerations
   std::vector<Matrix6d> inertia_a;   // articulated (or, in the mass matrix, composite) inertia
   // With I^A_i = [[A, B], [B^T, C]] (A rotational, about the joint):
-  std::vector<Matrix63d> u_mat;        // top rows: A^-1 B (bottom rows unused)
-  std::vector<Eigen::Matrix3d> d_inv;  // A^-1 (kg^-1 m^-2)
-  std::vector<Eigen::Vector3d> u_vec;  // m_i - p_rot: joint moment S^-T tau_i minus the bias
+  std::vector<Eigen::Matrix3d> a_inv_b;   // A^-1 B (1/m)
+  std::vector<Eigen::Matrix3d> a_inv;     // A^-1 (1/(kg m^2))
+  std::vector<Eigen::Vector3d> moment_u;  // N m, m_i - p_rot: the joint moment S^-T Q_i less the
+                                          // rotational bias force
 
   // Newton-Euler scratch (world frame).
   std::vector<Eigen::Vector3d> alpha;      // rad/s^2 (n+1), absolute angular accelerations
