@@ -191,7 +191,7 @@ void SpatialChainBiasForces(const SpatialChain& chain, SpatialChainWorkspace& ws
                             Eigen::Ref<Eigen::VectorXd> b);
 
 // Joint-space mass matrix H(q) (3n x 3n, kg m^2, dense, blocks per joint [phi1, phi2, phi3]) by
-// the composite-rigid-body algorithm (Featherstone 2008, Table 6.2), O(n^2). Independent of the
+// the composite-rigid-body algorithm (Featherstone 2008, ch. 6), O(n^2). Independent of the
 // base motion.
 void SpatialChainMassMatrix(const SpatialChain& chain, SpatialChainWorkspace& ws,
                             const Eigen::Ref<const Eigen::VectorXd>& q,
