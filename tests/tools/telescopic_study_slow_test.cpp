@@ -38,10 +38,8 @@ TEST(TelescopicStudy, DefaultStudyCutsTheResidualSway) {
   EXPECT_NE(m.verification_skipped.find("no full RFE model"), std::string::npos)
       << m.verification_skipped;
   // The end conditions hold exactly on the optimum.
-  for (const auto& metric : m.optimal.result.metrics) {
-    if (metric.name == "final_angle") EXPECT_NEAR(metric.value, crane.Params().slewing.target, 1e-10);
-    if (metric.name == "final_rate") EXPECT_NEAR(metric.value, 0.0, 1e-12);
-  }
+  EXPECT_NEAR(m.optimal.result.MetricOr("final_angle"), crane.Params().slewing.target, 1e-10);
+  EXPECT_NEAR(m.optimal.result.MetricOr("final_rate"), 0.0, 1e-12);
 }
 
 }  // namespace
