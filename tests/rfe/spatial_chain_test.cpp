@@ -76,8 +76,8 @@ Eigen::Matrix3d RandomRotation(std::mt19937& rng) {
 BeamSpec Boom(int n) {
   BeamSpec spec;
   spec.elements = n;
-  spec.sections = {BeamSection{18.0, 1.5e9, {}, {}, {}, 320.0, 0},
-                   BeamSection{12.0, 6e8, {}, {}, {}, 200.0, 0}};
+  spec.sections = {BeamSection{18.0, 1.5e9, {}, {}, {}, 320.0, 0, 0.0, {}},
+                   BeamSection{12.0, 6e8, {}, {}, {}, 200.0, 0, 0.0, {}}};
   spec.point_masses = {PointMass{30.0, 500.0, 12.0}};
   spec.damping_ratio = 0.02;
   return spec;
