@@ -2,6 +2,7 @@
 // replay the optimum on the full RFE model (docs/optimisation.md). With no MODEL it runs the study
 // of the built-in default model: the README's main job.
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <cstdio>
 
@@ -146,8 +147,16 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
   }
   if (!quiet) {
     const std::string& name = m.criteria.objective_name;
-    std::printf("%s initial %.4f -> optimal %.4f on %s (%s, %d evaluations", name.c_str(),
-                m.initial.result.objective, m.optimal.result.objective, m.optimal.model.c_str(),
+    // Four decimals, or three significant digits for what they would show as 0.0000 (a
+    // residual sway of micrometres).
+    const auto value = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof(text), std::abs(v) >= 1e-3 || v == 0.0 ? "%.4f" : "%.3g", v);
+      return std::string(text);
+    };
+    std::printf("%s initial %s -> optimal %s on %s (%s, %d evaluations", name.c_str(),
+                value(m.initial.result.objective).c_str(), value(m.optimal.result.objective).c_str(),
+                m.optimal.model.c_str(),
                 m.optimal.result.feasible ? "feasible" : "INFEASIBLE",
                 m.optimisation.total_evaluations);
     if (!result.rigid_optimal.name.empty() && study.boom != crane::BoomForm::kRigid) {
@@ -156,8 +165,9 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
     }
     std::printf(")\n");
     if (m.verification_skipped.empty()) {
-      std::printf("replay on %s: %s %.4f, relative difference %.3f %%, constraints %s\n",
-                  m.verification.model.c_str(), name.c_str(), m.verification.result.objective,
+      std::printf("replay on %s: %s %s, relative difference %.3f %%, constraints %s\n",
+                  m.verification.model.c_str(), name.c_str(),
+                  value(m.verification.result.objective).c_str(),
                   100.0 * m.relative_difference,
                   m.verification.result.feasible ? "satisfied" : "VIOLATED");
     } else {
