@@ -1,0 +1,55 @@
+// The telescopic crane through the command line (docs/telescopic-crane.md): its spatial modes by
+// plane against an independent beam model, its forms, and a simulation's summary.
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.h"
+
+namespace rfekit::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using rfekit::testing::RunRfekit;
+
+const std::string kExample = std::string(RFEKIT_SOURCE_DIR) + "/examples/telescopic.toml";
+
+// The lowest frequency of each plane of the example's stepped telescopic boom at n = 120, against
+// the converged Hermite beam finite elements (luffing, lateral; overlaps as summed properties)
+// and a linear-element rod (torsion) of tests/rfe/spatial_rfe_model_test.cpp: 13.4412, 10.9745
+// and 171.6371 rad/s. The RFE division's own error there is +2.1e-5 (bending, from above) and
+// -1.3e-5 (torsion, from below); the references are good to about 5e-8: tolerance 5e-5.
+TEST(TelescopicCli, ModesListsEveryPlaneAgainstIndependentBeamModels) {
+  const auto r = RunRfekit("modes '" + kExample + "' --elements 120 --modes 7 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  const nlohmann::json& s = j.at("spatial");
+  const double two_pi = 2.0 * 3.14159265358979323846;
+  EXPECT_NEAR(s.at("luffing_hz")[0].get<double>() * two_pi / 13.4412, 1.0, 5e-5);
+  EXPECT_NEAR(s.at("lateral_hz")[0].get<double>() * two_pi / 10.9745, 1.0, 5e-5);
+  EXPECT_NEAR(s.at("torsion_hz")[0].get<double>() * two_pi / 171.6371, 1.0, 5e-5);
+  // Sorted by frequency across the planes: lateral first (the weaker bending), torsion seventh.
+  const nlohmann::json& lowest = s.at("lowest");
+  ASSERT_EQ(lowest.size(), 7u);
+  EXPECT_EQ(lowest[0].at("plane"), "lateral");
+  EXPECT_EQ(lowest[1].at("plane"), "luffing");
+  EXPECT_EQ(lowest[6].at("plane"), "torsion");
+  for (size_t i = 1; i < lowest.size(); ++i) {
+    EXPECT_LE(lowest[i - 1].at("hz").get<double>(), lowest[i].at("hz").get<double>());
+  }
+}
+
+TEST(TelescopicCli, SimulateRunsOnTheRigidBoomAndNamesTheFormsNotBuilt) {
+  const auto r = RunRfekit("simulate '" + kExample + "' --quiet --out '" +
+                           std::string(::testing::TempDir()) + "telescopic_simulate'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto modal = RunRfekit("simulate '" + kExample + "' --boom modal --modes 3 --quiet --out '" +
+                               std::string(::testing::TempDir()) + "telescopic_modal'");
+  EXPECT_EQ(modal.exit_code, 2) << modal.output;
+  EXPECT_THAT(modal.output, HasSubstr("--boom modal (--modes 3): its other forms are not built yet"));
+}
+
+}  // namespace
+}  // namespace rfekit::cli
