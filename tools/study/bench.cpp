@@ -155,6 +155,7 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
   headline.cvode_solver = options.cvode_solver;
   for (const Case& c : cases) {
     if (options.reduced_only && c.form == crane::BoomForm::kFull) continue;
+    if (!crane.HasForm(c.form)) continue;  // a form the kind does not have yet
     say(std::string("bench: building ") + c.name);
     const auto model = crane.Build(FormOptions(c.form, c.elements, result.variant));
     const crane::DriveProblem problem = crane.Problem(*model);
@@ -230,6 +231,10 @@ std::vector<SweepPoint> RunElementSweep(const crane::CraneDefinition& crane,
                                         const BenchOptions& options) {
   std::vector<SweepPoint> points;
   const std::string variant = crane.ResolveVariant(options.variant);
+  if (!elements.empty() && !crane.HasForm(crane::BoomForm::kFull)) {
+    throw std::invalid_argument("--sweep times the full model, which the " +
+                                std::string(crane.Kind()) + " crane does not have yet");
+  }
   for (const int n : elements) {
     if (options.progress) options.progress("bench: sweep, full model with " + std::to_string(n) + " elements");
     const auto model = crane.Build(FormOptions(crane::BoomForm::kFull, n, variant));
