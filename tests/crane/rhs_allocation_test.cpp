@@ -13,6 +13,7 @@
 
 #include "crane/boom.h"
 #include "crane/onshore/onshore_crane.h"
+#include "crane/telescopic/telescopic_crane.h"
 #include "crane/simulator.h"
 
 #if defined(__has_feature)
@@ -131,6 +132,44 @@ TEST(CraneAllocation, FullBoomWithModalDampingAllocatesNothing) {
             }),
             0);
   EXPECT_TRUE(xdot.allFinite());
+}
+
+// The telescopic crane (every form it has): the right-hand side, outputs, energies and a second
+// whole run allocate nothing.
+TEST(CraneAllocation, TelescopicCraneAllocatesNothing) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by the sanitizer";
+#endif
+  const telescopic::TelescopicCrane crane{telescopic::TelescopicParams()};
+  for (const BoomForm form : crane.Forms()) {
+    SCOPED_TRACE(ToString(form));
+    ModelOptions o;
+    o.form = form;
+    const auto model = crane.Build(o);
+    const DriveProblem problem = crane.Problem(*model);
+    const std::vector<optim::DriveFunction> drives =
+        problem.parameterisation.Build(problem.initial_decision);
+    auto system = model->MakeSystem();
+    system->SetDrives(drives);
+    const Eigen::VectorXd x = model->RepresentativeState();
+    Eigen::VectorXd xdot(x.size()), y(model->Outputs().size()), e(model->Energies().size());
+    EXPECT_EQ(Allocations([&] {
+                for (int k = 0; k < 100; ++k) {
+                  system->Derivative(1.0 + 1e-3 * k, x, xdot);
+                  system->Outputs(1.0, x, y);
+                  system->Energies(1.0, x, e);
+                }
+              }),
+              0);
+    if (form != BoomForm::kRigid) continue;  // CVODE's own setup allocates per run
+    Simulator simulator(*model, problem.criteria);
+    SimulationOptions options;
+    options.t_end = 1.0;
+    SimulationResult result;
+    simulator.Run(drives, options, nullptr, &result);
+    ASSERT_TRUE(result.ok) << result.BriefReport();
+    EXPECT_EQ(Allocations([&] { simulator.Run(drives, options, nullptr, &result); }), 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
