@@ -28,8 +28,9 @@ ModelOptions RigidOptions() {
 }
 
 // The result of a drive on the rigid crane, with every integration step recorded when asked.
-SimulationResult Simulate(const TelescopicCrane& crane, const std::vector<optim::DriveFunction>& drives,
-                     Trajectory* trajectory = nullptr) {
+SimulationResult Simulate(const TelescopicCrane& crane,
+                          const std::vector<optim::DriveFunction>& drives,
+                          Trajectory* trajectory = nullptr) {
   const auto model = crane.Build(RigidOptions());
   Simulator simulator(*model, crane.DefaultCriteria(""));
   SimulationOptions options;
@@ -112,7 +113,7 @@ TEST(TelescopicCrane, RejectsTheFormsNotBuiltYet) {
 TelescopicParams SlowSlew(double target_degrees) {
   TelescopicParams p;
   p.slewing.target = target_degrees * kDegree;
-  p.rope.EA = 1e10;          // N: the rope's bounce at 650 rad/s, stretch 0.02 mm
+  p.rope.EA = 1e10;  // N: the rope's bounce at 650 rad/s, stretch 0.02 mm
   p.rope.damping_time = 0.0;
   return p;
 }
@@ -202,13 +203,16 @@ TEST(TelescopicCrane, EnergyBalanceOfTheLoad) {
   const SimulationResult r = Simulate(crane, NaiveDrives(crane), &t);
   ASSERT_TRUE(r.ok);
   const ChannelTable& c = t.channels();
-  const int e = *c.Find("residual_energy"), in = *c.Find("sheave_power"), out = *c.Find("dissipation");
+  const int e = *c.Find("residual_energy"), in = *c.Find("sheave_power"),
+            out = *c.Find("dissipation");
   double work = 0.0, largest = 0.0;
   for (int i = 1; i < t.rows(); ++i) {
     const double h = t.time(i) - t.time(i - 1);
-    work += 0.5 * h * ((t.value(i, in) - t.value(i, out)) + (t.value(i - 1, in) - t.value(i - 1, out)));
+    work +=
+        0.5 * h * ((t.value(i, in) - t.value(i, out)) + (t.value(i - 1, in) - t.value(i - 1, out)));
     largest = std::max(largest, std::abs(t.value(i, e) - t.value(0, e)));
-    ASSERT_NEAR(t.value(i, e) - t.value(0, e), work, 1e-4 * largest + 1e-6) << "at t = " << t.time(i);
+    ASSERT_NEAR(t.value(i, e) - t.value(0, e), work, 1e-4 * largest + 1e-6)
+        << "at t = " << t.time(i);
   }
   EXPECT_GT(largest, 1e3);  // J: the slew puts kilojoules into the load
 }

@@ -11,8 +11,8 @@
 namespace rfekit::cli {
 namespace {
 
-using ::testing::HasSubstr;
 using rfekit::testing::RunRfekit;
+using ::testing::HasSubstr;
 
 const std::string kExample = std::string(RFEKIT_SOURCE_DIR) + "/examples/telescopic.toml";
 
@@ -45,10 +45,12 @@ TEST(TelescopicCli, SimulateRunsOnTheRigidBoomAndNamesTheFormsNotBuilt) {
   const auto r = RunRfekit("simulate '" + kExample + "' --quiet --out '" +
                            std::string(::testing::TempDir()) + "telescopic_simulate'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  const auto modal = RunRfekit("simulate '" + kExample + "' --boom modal --modes 3 --quiet --out '" +
-                               std::string(::testing::TempDir()) + "telescopic_modal'");
+  const auto modal =
+      RunRfekit("simulate '" + kExample + "' --boom modal --modes 3 --quiet --out '" +
+                std::string(::testing::TempDir()) + "telescopic_modal'");
   EXPECT_EQ(modal.exit_code, 2) << modal.output;
-  EXPECT_THAT(modal.output, HasSubstr("--boom modal (--modes 3): its other forms are not built yet"));
+  EXPECT_THAT(modal.output,
+              HasSubstr("--boom modal (--modes 3): its other forms are not built yet"));
 }
 
 }  // namespace

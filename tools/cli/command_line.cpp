@@ -245,11 +245,13 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
   }
   if (!crane.HasForm(o.form)) {
     std::string forms;
-    for (const crane::BoomForm f : crane.Forms()) forms += std::string(forms.empty() ? "" : ", ") + crane::ToString(f);
-    throw UsageError("the " + std::string(crane.Kind()) + " crane is built on the " + forms +
-                     " boom only, got --boom " + crane::ToString(o.form) +
-                     (o.form == crane::BoomForm::kModal ? " (--modes " + std::to_string(o.modes) + ")" : "") +
-                     ": its other forms are not built yet");
+    for (const crane::BoomForm f : crane.Forms())
+      forms += std::string(forms.empty() ? "" : ", ") + crane::ToString(f);
+    throw UsageError(
+        "the " + std::string(crane.Kind()) + " crane is built on the " + forms +
+        " boom only, got --boom " + crane::ToString(o.form) +
+        (o.form == crane::BoomForm::kModal ? " (--modes " + std::to_string(o.modes) + ")" : "") +
+        ": its other forms are not built yet");
   }
   if (parsed.Has("elements")) o.elements = parsed.Integer("elements", 1, 100000);
   if (o.form == crane::BoomForm::kModal && crane.Boom() != nullptr) {

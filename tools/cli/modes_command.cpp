@@ -45,7 +45,8 @@ Eigen::VectorXd TorsionFrequencies(const rfe::SpatialRfeModel& model, int k) {
     const double c_in = model.Sdes()[static_cast<size_t>(i - 1)].stiffness.x();
     const double c_out = i < n ? model.Sdes()[static_cast<size_t>(i)].stiffness.x() : 0.0;
     diagonal[i - 1] = (c_in + c_out) / J;
-    if (i < n) sub[i - 1] = -c_out / std::sqrt(J * model.Rfes()[static_cast<size_t>(i + 1)].inertia.x());
+    if (i < n)
+      sub[i - 1] = -c_out / std::sqrt(J * model.Rfes()[static_cast<size_t>(i + 1)].inertia.x());
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
   eig.computeFromTridiagonal(diagonal, sub, Eigen::EigenvaluesOnly);
@@ -120,10 +121,12 @@ int RunModesCommand(const std::vector<std::string>& args) {
     for (auto& s : lateral_spec.sections) s.EI = *s.EI_lateral;
     const modal::ModalResult lateral =
         modal::ModalAnalysis(rfe::RfeModel::Build(lateral_spec), k, modal_options);
-    if (!lateral.Ok()) throw RunError("eigen-solver failed for the lateral modes: " + lateral.message);
+    if (!lateral.Ok())
+      throw RunError("eigen-solver failed for the lateral modes: " + lateral.message);
     const auto to_hz = [](const Eigen::VectorXd& omega) {
       std::vector<double> hz_list(static_cast<size_t>(omega.size()));
-      for (Eigen::Index i = 0; i < omega.size(); ++i) hz_list[static_cast<size_t>(i)] = omega[i] / (2.0 * std::numbers::pi);
+      for (Eigen::Index i = 0; i < omega.size(); ++i)
+        hz_list[static_cast<size_t>(i)] = omega[i] / (2.0 * std::numbers::pi);
       return hz_list;
     };
     spatial["luffing_hz"] = hz;
@@ -145,7 +148,8 @@ int RunModesCommand(const std::vector<std::string>& args) {
     spatial_modes.resize(static_cast<size_t>(k));
     nlohmann::json list = nlohmann::json::array();
     for (const PlaneMode& m : spatial_modes) {
-      list.push_back({{"hz", m.omega / (2.0 * std::numbers::pi)}, {"omega", m.omega}, {"plane", m.plane}});
+      list.push_back(
+          {{"hz", m.omega / (2.0 * std::numbers::pi)}, {"omega", m.omega}, {"plane", m.plane}});
     }
     spatial["lowest"] = list;
   }
@@ -180,7 +184,8 @@ int RunModesCommand(const std::vector<std::string>& args) {
       std::printf("%5s %14s %14s  %s\n", "mode", "f [Hz]", "omega [rad/s]", "plane");
       for (int i = 0; i < k; ++i) {
         const PlaneMode& m = spatial_modes[static_cast<size_t>(i)];
-        std::printf("%5d %14.6f %14.6f  %s\n", i + 1, m.omega / (2.0 * std::numbers::pi), m.omega, m.plane);
+        std::printf("%5d %14.6f %14.6f  %s\n", i + 1, m.omega / (2.0 * std::numbers::pi), m.omega,
+                    m.plane);
       }
     }
   }

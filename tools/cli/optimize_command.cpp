@@ -155,8 +155,8 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
       return std::string(text);
     };
     std::printf("%s initial %s -> optimal %s on %s (%s, %d evaluations", name.c_str(),
-                value(m.initial.result.objective).c_str(), value(m.optimal.result.objective).c_str(),
-                m.optimal.model.c_str(),
+                value(m.initial.result.objective).c_str(),
+                value(m.optimal.result.objective).c_str(), m.optimal.model.c_str(),
                 m.optimal.result.feasible ? "feasible" : "INFEASIBLE",
                 m.optimisation.total_evaluations);
     if (!result.rigid_optimal.name.empty() && study.boom != crane::BoomForm::kRigid) {
@@ -167,8 +167,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
     if (m.verification_skipped.empty()) {
       std::printf("replay on %s: %s %s, relative difference %.3f %%, constraints %s\n",
                   m.verification.model.c_str(), name.c_str(),
-                  value(m.verification.result.objective).c_str(),
-                  100.0 * m.relative_difference,
+                  value(m.verification.result.objective).c_str(), 100.0 * m.relative_difference,
                   m.verification.result.feasible ? "satisfied" : "VIOLATED");
     } else {
       std::printf("no replay on the full model: %s\n", m.verification_skipped.c_str());

@@ -22,7 +22,8 @@ std::vector<CraneKindEntry>& Registry() {
        crane::onshore::OnshoreTables(), crane::onshore::LoadOnshoreCrane},
       {"aframe", "A-frame on a heaving, pitching vessel holding its load still (part II)",
        crane::aframe::AFrameTables(), crane::aframe::LoadAFrameCrane},
-      {"telescopic", "telescopic truck crane slewing its load to a target with no residual sway (part II)",
+      {"telescopic",
+       "telescopic truck crane slewing its load to a target with no residual sway (part II)",
        crane::telescopic::TelescopicTables(), crane::telescopic::LoadTelescopicCrane},
   };
   return kinds;

@@ -41,9 +41,9 @@ const std::vector<std::vector<std::string>> kDampingModelKeys = {
     {"damping_ratio", "sde_damping_time"},
     {"modal_damping_ratios", "higher_mode_damping_ratio"},
     {"rayleigh_modes", "rayleigh_damping_ratios"}};
-const std::vector<std::string> kSectionKeys = {"length", "EI", "EI_lateral", "GJ",
-                                               "EA", "mass_per_length", "elements", "overlap",
-                                               "polar_inertia_per_length"};
+const std::vector<std::string> kSectionKeys = {"length",   "EI",      "EI_lateral",
+                                               "GJ",       "EA",      "mass_per_length",
+                                               "elements", "overlap", "polar_inertia_per_length"};
 const std::vector<std::string> kPointMassKeys = {"position", "mass", "inertia"};
 const std::vector<std::string> kObjectiveKeys = {"functional", "channel", "window", "at"};
 const std::vector<std::string> kConstraintKeys = {"name",  "functional", "channel", "window",
@@ -525,7 +525,8 @@ rfe::BeamSpec ReadBoom(const TableView& boom) {
     section.GJ = s.OptionalReal("GJ", Rule::Positive("N m^2"));
     section.EA = s.OptionalReal("EA", Rule::Positive("N"));
     section.mass_per_length = s.RequiredReal("mass_per_length", Rule::NonNegative("kg/m"));
-    section.polar_inertia_per_length = s.OptionalReal("polar_inertia_per_length", Rule::NonNegative("kg m"));
+    section.polar_inertia_per_length =
+        s.OptionalReal("polar_inertia_per_length", Rule::NonNegative("kg m"));
     section.elements = s.Integer("elements", 0, 1, "segments of this section", kMaxElements);
     // A telescopic section reaches this far back into the previous one: less than both lengths.
     section.overlap = s.Real("overlap", 0.0, Rule::NonNegative("m"));

@@ -477,7 +477,8 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   // for the onshore crane). The replay on the full model is drawn dashed over curve III.
   // A study on the rigid boom has its optimum as curve II too: drawn and listed once.
   const study::StudyRun none;
-  const study::StudyRun* rigid = s.options.boom == crane::BoomForm::kRigid ? &none : &s.rigid_optimal;
+  const study::StudyRun* rigid =
+      s.options.boom == crane::BoomForm::kRigid ? &none : &s.rigid_optimal;
   const std::vector<const study::StudyRun*> runs = {&m.initial, rigid, &m.optimal, &m.verification};
   const optim::DriveParameterisation& p = m.parameterisation;
   const std::vector<Figure> figures =
@@ -505,13 +506,12 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
     section.text = std::string(!s.failed_checks.empty()
                                    ? "The best drive the optimiser found FAILS the checks listed "
                                      "at the top of this page: do not use it as an optimum. "
-                                   : verified
-                                         ? "The drive was optimised on the reduced model and "
-                                           "replayed on the full RFE model (the two-model "
-                                           "approach); every check passed. "
-                                         : "The drive was optimised on " + m.optimal.model +
-                                               " and NOT replayed on a full RFE model: " +
-                                               m.verification_skipped + ". ") +
+                               : verified ? "The drive was optimised on the reduced model and "
+                                            "replayed on the full RFE model (the two-model "
+                                            "approach); every check passed. "
+                                          : "The drive was optimised on " + m.optimal.model +
+                                                " and NOT replayed on a full RFE model: " +
+                                                m.verification_skipped + ". ") +
                    criteria.objective_name + ": " + criteria.objective_description + ".";
     ReportTable t;
     t.header = {"run", "model", criteria.objective_name, "feasible"};

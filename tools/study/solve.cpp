@@ -234,8 +234,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
     r.verification_skipped =
         definition.HasForm(crane::BoomForm::kFull)
             ? "not asked for"
-            : "the " + std::string(definition.Kind()) +
-                  " crane has no full RFE model yet";
+            : "the " + std::string(definition.Kind()) + " crane has no full RFE model yet";
   }
   if (options.verify) {
     // The two-model approach: replay the optimum on the full RFE model.
