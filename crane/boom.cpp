@@ -16,6 +16,7 @@
 #include <Eigen/LU>
 
 #include "modal/modal_analysis.h"
+#include "rfe/clamped_modes.h"
 #include "rfe/damping_model.h"
 #include "rfe/planar_chain.h"
 
@@ -202,11 +203,17 @@ BoomModel BoomModel::Build(const rfe::BeamSpec& beam, BoomForm form, int modes, 
   const int m = form == BoomForm::kModal ? modes : 0;
   b.basis = modal::ComputeModalBasis(b.rfe, m);  // m = 0: J_O and S_1 only
   if (form == BoomForm::kFull && n > 0) {
-    // Highest frequency of the clamped chain, K v = w^2 M v of the RFE model (dense, once): it
-    // bounds the explicit step (RK4: omega dt < 2.78).
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
-        b.rfe.StiffnessMatrix(), b.rfe.MassMatrix(), Eigen::EigenvaluesOnly);
-    b.highest_frequency = std::sqrt(eig.eigenvalues().maxCoeff());
+    // Highest frequency of the clamped chain, K v = w^2 M v of the RFE model, once: it bounds the
+    // explicit step (RK4: omega dt < 2.78). Dense for the small models (O(n^3), the value they
+    // always had); above, the upper end of the Sturm-count bracket (rfe/clamped_modes.h, O(n)
+    // per count, relative width 1e-12): never below omega_n, so the step it sets stays stable.
+    if (n <= rfe::kClampedDenseThreshold) {
+      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+          b.rfe.StiffnessMatrix(), b.rfe.MassMatrix(), Eigen::EigenvaluesOnly);
+      b.highest_frequency = std::sqrt(eig.eigenvalues().maxCoeff());
+    } else {
+      b.highest_frequency = rfe::BisectClampedFrequency(b.rfe, n).upper;
+    }
     b.highest_frequency_clamped = b.highest_frequency;
   } else if (m > 0) {
     // The modal boom pinned at its foot: the modes' frequencies rise with the free rotation

@@ -10,30 +10,10 @@
 #include <Eigen/Eigenvalues>
 #include <Spectra/SymEigsSolver.h>
 
+#include "rfe/clamped_modes.h"
+
 namespace rfekit::modal {
 namespace {
-
-// A = K^-1/2 M K^-1/2 applied in O(n) (RfeModel::ApplyMass); the operator Spectra iterates on.
-class InverseOperator {
- public:
-  using Scalar = double;
-  InverseOperator(const rfe::RfeModel& model, const Eigen::VectorXd& k_isqrt)
-      : model_(model), k_isqrt_(k_isqrt), x_(k_isqrt.size()), y_(k_isqrt.size()) {}
-  Eigen::Index rows() const { return k_isqrt_.size(); }
-  Eigen::Index cols() const { return k_isqrt_.size(); }
-  void perform_op(const double* x_in, double* y_out) const {
-    const Eigen::Map<const Eigen::VectorXd> in(x_in, rows());
-    Eigen::Map<Eigen::VectorXd> out(y_out, rows());
-    x_ = in.cwiseProduct(k_isqrt_);
-    model_.ApplyMass(x_, y_);
-    out = y_.cwiseProduct(k_isqrt_);
-  }
-
- private:
-  const rfe::RfeModel& model_;
-  const Eigen::VectorXd& k_isqrt_;
-  mutable Eigen::VectorXd x_, y_;  // scratch, sized once
-};
 
 // u (columns, eigenvectors of A for mu = 1/omega^2, descending mu) -> ascending omega, v = K^-1/2
 // u rescaled to v^T M v = 1 (computed, not assumed, so that round-off in u does not leak), sign
@@ -125,8 +105,10 @@ ModalResult ModalAnalysis(const rfe::RfeModel& model, int k, const ModalOptions&
     Finish(model, k_isqrt, mu, u, &result);
   } else {
     result.method = "sparse";
-    InverseOperator op(model, k_isqrt);
-    Spectra::SymEigsSolver<InverseOperator> eigs(op, k, ncv);
+    // A = K^-1/2 M K^-1/2 applied in O(n) (RfeModel::ApplyMass), the operator of rfe's own
+    // Lanczos path (rfe/clamped_modes.h).
+    rfe::ClampedInverseOperator op(model, k_isqrt);
+    Spectra::SymEigsSolver<rfe::ClampedInverseOperator> eigs(op, k, ncv);
     eigs.init();
     eigs.compute(Spectra::SortRule::LargestAlge, options.max_iterations, options.tolerance,
                  Spectra::SortRule::LargestAlge);

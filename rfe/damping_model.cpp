@@ -2,13 +2,16 @@
 // from the clamped modes, and the non-diagonal damping torques of the full chain.
 #include "rfe/damping_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
+#include "rfe/clamped_modes.h"
 #include "rfe/rfe_model.h"
 
 namespace rfekit::rfe {
@@ -20,10 +23,10 @@ std::string Num(double v) {
   return os.str();
 }
 
-// The clamped modes K v = omega^2 M v, ascending, M-normalised, solved in the inverse symmetric
-// form A u = mu u, A = K^-1/2 M K^-1/2, mu = 1/omega^2, v = omega K^-1/2 u (as the dense path of
-// modal/modal_analysis.h): the lowest modes are the largest, well-separated mu, so their accuracy
-// does not suffer from omega_n / omega_1.
+// The clamped modes K v = omega^2 M v, ascending, M-normalised, solved densely (n <=
+// kClampedDenseThreshold) in the inverse symmetric form A u = mu u, A = K^-1/2 M K^-1/2, mu =
+// 1/omega^2, v = omega K^-1/2 u (as the dense path of modal/modal_analysis.h): the lowest modes
+// are the largest, well-separated mu, so their accuracy does not suffer from omega_n / omega_1.
 struct ClampedModes {
   Eigen::VectorXd omega;   // rad/s (n), ascending
   Eigen::MatrixXd shapes;  // rad (n x n), V^T M V = I (only when vectors were asked for)
@@ -62,11 +65,14 @@ double DampingTerms::ModalCoefficient(int k, double omega_k) const {
   return alpha + beta * omega_k * omega_k;
 }
 
-DampingTerms BuildDampingTerms(const BeamSpec& spec, const Eigen::MatrixXd& mass,
-                               const Eigen::VectorXd& stiffness, double beta_stiffness) {
+DampingTerms BuildDampingTerms(const BeamSpec& spec, const RfeModel& model,
+                               double beta_stiffness) {
   DampingTerms terms;
   terms.model = spec.damping_model;
-  const int n = static_cast<int>(stiffness.size());
+  const int n = model.ElementCount();
+  const bool dense = n <= kClampedDenseThreshold;
+  Eigen::VectorXd stiffness(n);
+  for (int k = 0; k < n; ++k) stiffness[k] = model.Sdes()[static_cast<size_t>(k)].stiffness;
   switch (spec.damping_model) {
     case DampingModel::kStiffness:
       terms.beta = beta_stiffness;
@@ -83,9 +89,17 @@ DampingTerms BuildDampingTerms(const BeamSpec& spec, const Eigen::MatrixXd& mass
                                     std::to_string(n) + "], got [" + std::to_string(i) + ", " +
                                     std::to_string(j) + "]");
       }
-      const ClampedModes modes = SolveClampedModes(mass, stiffness, false);
-      const double wi = modes.omega[i - 1];
-      const double wj = modes.omega[j - 1];
+      double wi = 0.0;
+      double wj = 0.0;
+      if (dense) {
+        const ClampedModes modes = SolveClampedModes(model.MassMatrix(), stiffness, false);
+        wi = modes.omega[i - 1];
+        wj = modes.omega[j - 1];
+      } else {
+        // Any two modes, up to j = n, in O(n) each (bisection: relative width 1e-12).
+        wi = BisectClampedFrequency(model, i).Value();
+        wj = BisectClampedFrequency(model, j).Value();
+      }
       const double zi = spec.rayleigh_damping_ratios[0];
       const double zj = spec.rayleigh_damping_ratios[1];
       const double den = wj * wj - wi * wi;
@@ -111,20 +125,46 @@ DampingTerms BuildDampingTerms(const BeamSpec& spec, const Eigen::MatrixXd& mass
                                     std::to_string(n) + " ratios (one per clamped mode), got " +
                                     std::to_string(r));
       }
-      const ClampedModes modes = SolveClampedModes(mass, stiffness, true);
+      // omega_1..omega_{r+1} and the shapes of the lowest r; omega_n (when r < n).
+      Eigen::VectorXd low_omega;
+      Eigen::MatrixXd shapes;
+      double top = 0.0;
+      // Lanczos needs r + 1 < n; a spec that lists (nearly) every mode is dense whatever n (its
+      // W = M Phi_r is n x r anyway).
+      if (dense || r + 1 >= n) {
+        const Eigen::MatrixXd mass = model.MassMatrix();
+        ClampedModes modes = SolveClampedModes(mass, stiffness, true);
+        low_omega = modes.omega.head(std::min(r + 1, n));
+        top = modes.omega[n - 1];
+        terms.mass_modes = mass * modes.shapes.leftCols(r);
+      } else {
+        LowestClampedModesResult low = LowestClampedModes(model, r + 1, true);
+        if (!low.converged) throw std::runtime_error("boom.modal_damping_ratios: " + low.message);
+        low_omega = low.omega;
+        shapes = std::move(low.shapes);
+        // The bracket's upper end: omega_n to 1e-12, and never below it, so that the band's
+        // bound zeta_h holds for mode n too.
+        top = BisectClampedFrequency(model, n).upper;
+        terms.mass_modes.resize(n, r);
+        Eigen::VectorXd mv(n);
+        for (int k = 0; k < r; ++k) {
+          model.ApplyMass(shapes.col(k), mv);
+          terms.mass_modes.col(k) = mv;
+        }
+      }
       // Modes r+1..n: a Rayleigh band through (omega_{r+1}, zeta_h) and (omega_n, zeta_h), so
       // that (zeta convex in omega) every higher mode has a ratio in [zeta_min, zeta_h], zeta_min =
       // zeta_h 2 sqrt(omega_{r+1} omega_n) / (omega_{r+1} + omega_n) at their geometric mean.
       if (r < n) {
-        const double wa = modes.omega[r];
-        const double wb = modes.omega[n - 1];
+        const double wa = low_omega[r];
+        const double wb = top;
         const double zh = spec.higher_mode_damping_ratio;
         terms.alpha = 2.0 * zh * wa * wb / (wa + wb);
         terms.beta = 2.0 * zh / (wa + wb);
       }
       // Modes 1..r: the low-rank part sets 2 zeta_k omega_k exactly; delta_k may be negative
       // (D stays positive semi-definite: Phi^T D Phi is diagonal with entries >= 0).
-      terms.omega = modes.omega.head(r);
+      terms.omega = low_omega.head(r);
       terms.target_ratios = Eigen::Map<const Eigen::VectorXd>(spec.modal_damping_ratios.data(), r);
       terms.modal_correction.resize(r);
       for (int k = 0; k < r; ++k) {
@@ -132,7 +172,6 @@ DampingTerms BuildDampingTerms(const BeamSpec& spec, const Eigen::MatrixXd& mass
         terms.modal_correction[k] = 2.0 * terms.target_ratios[k] * w - terms.alpha -
                                     terms.beta * w * w;
       }
-      terms.mass_modes = mass * modes.shapes.leftCols(r);
       return terms;
     }
   }

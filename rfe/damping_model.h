@@ -46,13 +46,17 @@ struct DampingTerms {
   double ModalCoefficient(int k, double omega_k) const;
 };
 
-// The coefficients of `spec`'s damping model for the clamped model with mass matrix `mass` and
-// stiffnesses `stiffness` (c_k, n): kStiffness uses beta_stiffness (s, from damping_ratio or
-// sde_damping_time); kModal and kRayleigh solve the dense clamped eigenproblem (O(n^3), once).
-// Throws std::invalid_argument naming the boom key when the spec cannot be met (more modes than
-// sdes, a Rayleigh pair that needs a negative coefficient).
-DampingTerms BuildDampingTerms(const BeamSpec& spec, const Eigen::MatrixXd& mass,
-                               const Eigen::VectorXd& stiffness, double beta_stiffness);
+// The coefficients of `spec`'s damping model for the clamped chain of `model` (its rfes and sdes:
+// RfeModel::Build calls this before the damping is set): kStiffness uses beta_stiffness (s, from
+// damping_ratio or sde_damping_time); kModal and kRayleigh need clamped modes and frequencies
+// (docs/rfe-model.md sec. 12). Up to kClampedDenseThreshold sdes (rfe/clamped_modes.h) they come
+// from the dense eigenproblem (O(n^3), as always); above, in O(n) memory and time without
+// forming M: the lowest r + 1 modes by Lanczos, omega_n and Rayleigh's omega_i, omega_j by
+// bisection on the Sturm count, W = M Phi_r by ApplyMass. Throws std::invalid_argument naming the
+// boom key when the spec cannot be met (more modes than sdes, a Rayleigh pair that needs a
+// negative coefficient), std::runtime_error when Lanczos does not converge.
+DampingTerms BuildDampingTerms(const BeamSpec& spec, const RfeModel& model,
+                               double beta_stiffness);
 
 // Scratch of AddDeformationDampingTorques, sized once from the model (n and r).
 struct DampingWorkspace {

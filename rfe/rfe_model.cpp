@@ -237,9 +237,8 @@ RfeModel RfeModel::Build(const BeamSpec& spec) {
     }
     model.damping_terms_.beta = model.beta_;
   } else {
-    Eigen::VectorXd c(n);
-    for (int k = 0; k < n; ++k) c[k] = model.sdes_[k].stiffness;
-    model.damping_terms_ = BuildDampingTerms(spec, model.MassMatrix(), c, 0.0);
+    // O(n) above kClampedDenseThreshold sdes (rfe/clamped_modes.h): M is never formed.
+    model.damping_terms_ = BuildDampingTerms(spec, model, 0.0);
     model.beta_ = model.damping_terms_.beta;
   }
   for (SpringDampingElement& sde : model.sdes_) {
