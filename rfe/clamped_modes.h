@@ -6,9 +6,11 @@
 //  - The lowest k modes: implicitly restarted Lanczos (Spectra::SymEigsSolver) on the inverse
 //    symmetric operator A = K^-1/2 M K^-1/2 (mu = 1/omega^2), applied with RfeModel::ApplyMass in
 //    O(n); the lowest modes are its largest, well separated mu (as modal/modal_analysis.h).
-//  - Any single frequency, in particular the highest omega_n (whose neighbours cluster: omega_n -
-//    omega_{n-1} ~ omega_n / n^2, so Lanczos would need a Krylov space of O(n)): bisection on the
-//    Sturm count. The armature recursion of rfe/planar_chain.h factorises the clamped block of
+//  - Any single frequency, in particular the highest omega_n, and a bracket around it: bisection
+//    on the Sturm count. The top of the spectrum clusters (modes n - 3..n - 1 of a uniform boom
+//    lie within 4e-4 of each other at n = 300; on a stepped boom with a tip mass mode n is 4e-5
+//    from mode n - 1 at n = 1000), where Lanczos would converge slowly and give a lower bound;
+//    the count does not depend on the gaps, and its upper end bounds omega_n from above. The armature recursion of rfe/planar_chain.h factorises the clamped block of
 //    H(0) + diag(a), with H(0)'s block = M (docs/rfe-model.md sec. 5), as L D L^T: each step of
 //    its inertia pass (Featherstone, Rigid Body Dynamics Algorithms, 2008, sec. 7.3) eliminates
 //    the most distal joint left from the quadratic form, a Gaussian elimination step with the

@@ -19,6 +19,7 @@
 
 #include "rfe/planar_chain.h"
 #include "rfe/rfe_model.h"
+#include "tests/support/clamped_reference.h"
 
 namespace rfekit::rfe {
 namespace {
@@ -271,6 +272,135 @@ TEST(DampingModel, PinnedChainKeepsItsAngularMomentumAndLosesTheDampingWork) {
   EXPECT_GT(work, 1e3 * tolerance);
   EXPECT_NEAR(e0 - e1, work, tolerance);
   EXPECT_NEAR(h1, h0, 1e-9 * std::abs(h0));
+}
+
+// --- The O(n) path (above kClampedDenseThreshold = 40 sdes, rfe/clamped_modes.h) ---------------
+
+// The dense reference of tests/support/clamped_reference.h: shapes from Eigen's solver of the
+// inverse form built from RfeModel::MassMatrix, frequencies as their energy quotients; the O(n)
+// build (Lanczos, bisection, ApplyMass) uses none of it.
+using DenseModes = test::DenseClampedModes;
+
+DenseModes DenseClampedModes(const RfeModel& model) { return test::SolveDenseClampedModes(model); }
+
+// Coefficients against the dense reference: both sides are exact to about 1e-12 (Lanczos residual
+// 1e-13, bisection width 1e-12, the reference's quotients 4e-13 from the bisection measured);
+// 1e-10 relative leaves a margin of 100.
+constexpr double kTermTolerance = 1e-10;
+
+double Relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+TEST(DampingModel, LinearTimePathMatchesTheDenseSolve) {
+  const std::vector<double> ratios = {0.02, 0.03, 0.015};
+  constexpr double kHigher = 0.05;
+  const int r = static_cast<int>(ratios.size());
+  for (const int n : {60, 200}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const RfeModel model = RfeModel::Build(ModalBoom(n, ratios, kHigher));
+    const DampingTerms& d = model.Damping();
+    const DenseModes dense = DenseClampedModes(model);
+    const Eigen::MatrixXd m = model.MassMatrix();
+    // The reference terms from their definitions (docs/rfe-model.md sec. 12).
+    const double wa = dense.omega[r];
+    const double wb = dense.omega[n - 1];
+    const double alpha = 2.0 * kHigher * wa * wb / (wa + wb);
+    const double beta = 2.0 * kHigher / (wa + wb);
+    EXPECT_LT(Relative(d.alpha, alpha), kTermTolerance);
+    EXPECT_LT(Relative(d.beta, beta), kTermTolerance);
+    ASSERT_EQ(d.CorrectedModes(), r);
+    Eigen::VectorXd delta(r);
+    for (int k = 0; k < r; ++k) {
+      const double w = dense.omega[k];
+      EXPECT_LT(Relative(d.omega[k], w), kTermTolerance) << "mode " << k + 1;
+      delta[k] = 2.0 * ratios[static_cast<size_t>(k)] * w - alpha - beta * w * w;
+      // delta is a difference of terms of size 2 zeta omega and alpha: compare on their scale.
+      EXPECT_LE(std::abs(d.modal_correction[k] - delta[k]),
+                kTermTolerance * (2.0 * ratios[static_cast<size_t>(k)] * w + alpha))
+          << "mode " << k + 1;
+    }
+    // The low-rank part W diag(delta) W^T (sign-free: W's columns may have either sign) and the
+    // action D x of the whole damping matrix the chain receives.
+    const Eigen::MatrixXd w_ref = m * dense.shapes.leftCols(r);
+    const Eigen::MatrixXd low_ref = w_ref * delta.asDiagonal() * w_ref.transpose();
+    const Eigen::MatrixXd low = d.mass_modes * d.modal_correction.asDiagonal() *
+                                d.mass_modes.transpose();
+    EXPECT_LE((low - low_ref).cwiseAbs().maxCoeff(), 1e-9 * low_ref.cwiseAbs().maxCoeff());
+    const Eigen::MatrixXd d_ref =
+        Eigen::MatrixXd(beta * model.StiffnessMatrix()) + alpha * m + low_ref;
+    const Eigen::MatrixXd applied = AppliedDamping(model);
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, 0.3, 4.0).array().cos();
+    EXPECT_LE((applied * x - d_ref * x).norm(), 1e-9 * (d_ref * x).norm());
+    // On mode 1, where the low-rank part sets the result: D phi_1 = 2 zeta_1 omega_1 M phi_1.
+    const Eigen::VectorXd phi1 = dense.shapes.col(0);
+    const Eigen::VectorXd target = 2.0 * ratios[0] * dense.omega[0] * (m * phi1);
+    EXPECT_LE((applied * phi1 - target).norm(), 1e-8 * target.norm());
+  }
+}
+
+TEST(DampingModel, RayleighLinearTimePathMatchesTheDenseSolve) {
+  // Mode 150 of 200: the bisection reaches any mode in O(n), where Lanczos would need 150.
+  BeamSpec spec = TestBoom(200);
+  spec.damping_model = DampingModel::kRayleigh;
+  spec.rayleigh_modes = {2, 150};
+  spec.rayleigh_damping_ratios = {0.02, 0.04};
+  const RfeModel model = RfeModel::Build(spec);
+  const DenseModes dense = DenseClampedModes(model);
+  const double wi = dense.omega[1];
+  const double wj = dense.omega[149];
+  const double den = wj * wj - wi * wi;
+  EXPECT_LT(Relative(model.Damping().alpha, 2.0 * wi * wj * (0.02 * wj - 0.04 * wi) / den),
+            kTermTolerance);
+  EXPECT_LT(Relative(model.Damping().beta, 2.0 * (0.04 * wj - 0.02 * wi) / den), kTermTolerance);
+}
+
+// The modal damping's defining property at n = 500 (built in O(n)), checked in the dense modes
+// of the test: Phi^T D Phi has 2 zeta_k omega_k for k <= r, and every sampled higher mode a
+// ratio in (0, zeta_h]. Entries of Phi^T D Phi carry the round-off of D's largest entries (beta
+// c_k, ~omega_n^2 / omega_1^2 ~ 1e10 times the low modes' own) projected on M-normalised
+// shapes: measured 4e-15 on the low ratios, so 1e-8 (kRatioTolerance) is a wide margin.
+TEST(DampingModel, ModalPropertyHoldsAtFiveHundredElements) {
+  constexpr int kN = 500;
+  const std::vector<double> ratios = {0.02, 0.02, 0.03};
+  constexpr double kHigher = 0.05;
+  const int r = static_cast<int>(ratios.size());
+  const RfeModel model = RfeModel::Build(ModalBoom(kN, ratios, kHigher));
+  const DenseModes dense = DenseClampedModes(model);
+  const Eigen::MatrixXd applied = AppliedDamping(model);
+  std::vector<int> sample = {0, 1, 2, 3, 4, 5, 10, 50, 100, 200, 300, 400, 450};
+  for (int k = kN - 10; k < kN; ++k) sample.push_back(k);
+  double worst_low = 0.0;
+  for (const int k : sample) {
+    const Eigen::VectorXd phi = dense.shapes.col(k);
+    const double c = phi.dot(applied * phi);  // 1/s, the modal damping coefficient
+    const double zeta = c / (2.0 * dense.omega[k]);
+    if (k < r) {
+      const double err = std::abs(zeta - ratios[static_cast<size_t>(k)]);
+      worst_low = std::max(worst_low, err);
+      EXPECT_LT(err, kRatioTolerance) << "mode " << k + 1;
+    } else {
+      EXPECT_GT(zeta, 0.0) << "mode " << k + 1;
+      EXPECT_LE(zeta, kHigher + kRatioTolerance) << "mode " << k + 1;
+    }
+  }
+  // The two ends of the band carry zeta_h (mode r + 1 and mode n).
+  const auto ratio_of = [&](int k) {
+    const Eigen::VectorXd phi = dense.shapes.col(k);
+    return phi.dot(applied * phi) / (2.0 * dense.omega[k]);
+  };
+  EXPECT_NEAR(ratio_of(r), kHigher, kRatioTolerance);
+  EXPECT_NEAR(ratio_of(kN - 1), kHigher, kRatioTolerance);
+  // Off the diagonal, between the corrected modes and a few others: zero to round-off.
+  for (int j = 0; j < r; ++j) {
+    for (const int k : {0, 1, 2, 3, 50, kN - 1}) {
+      if (k == j) continue;
+      const double c = dense.shapes.col(j).dot(applied * dense.shapes.col(k));
+      EXPECT_LT(std::abs(c) / (2.0 * std::sqrt(dense.omega[j] * dense.omega[k])), kRatioTolerance)
+          << "modes " << j + 1 << ", " << k + 1;
+    }
+  }
+  std::ostringstream os;
+  os << std::scientific << worst_low;
+  RecordProperty("worst_low_ratio_error", os.str());
 }
 
 TEST(DampingModel, RefusesSpecsTheModesCannotMeet) {
