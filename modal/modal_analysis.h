@@ -9,7 +9,8 @@
 // their relative accuracy does not suffer from omega_max / omega_1 (which grows like n^2).
 //  - dense path (n <= ModalOptions::dense_threshold): A formed and solved with
 //    Eigen::SelfAdjointEigenSolver, O(n^3);
-//  - sparse path: Spectra::SymEigsSolver (implicitly restarted Lanczos) on the operator A,
+//  - sparse path: Spectra::SymEigsSolver (implicitly restarted Lanczos) on the operator A
+//    (rfe::ClampedInverseOperator, shared with rfe's own O(n) path, rfe/clamped_modes.h),
 //    applied in O(n) with RfeModel::ApplyMass (no factorisation at all: K^-1 is diagonal), so the
 //    cost is O(n k) per iteration plus O(n k^2) for the orthogonalisation.
 // Modes come out ascending, M-normalised (V^T M V = I) and with the tip displacement t^T v > 0.

@@ -88,7 +88,9 @@ int ClampedModesAbove(const RfeModel& model, double omega, ClampedSturmWorkspace
   const int n = model.ElementCount();
   // M - tau K with tau = 1/omega^2 (kg m^2 = N m s^2/rad): the armature -tau c_k on sde k.
   const double tau = 1.0 / (omega * omega);
-  for (int k = 1; k <= n; ++k) ws.armature[k] = -tau * model.Sdes()[static_cast<size_t>(k - 1)].stiffness;
+  for (int k = 1; k <= n; ++k) {
+    ws.armature[k] = -tau * model.Sdes()[static_cast<size_t>(k - 1)].stiffness;
+  }
   // Joint 0 held: the pivots of bodies 1..n are those of the clamped block alone.
   ChainArmatureFactorize(model, ws.q, ws.armature, /*lock_joint0=*/true, ws.factor);
   int negative = 0;
@@ -118,8 +120,9 @@ ClampedFrequencyBracket BisectClampedFrequency(const RfeModel& model, int k) {
       if (c >= 0) return c;
       omega *= 1.0 + 1e-14;
     }
-    throw std::runtime_error("BisectClampedFrequency: the Sturm count has no finite pivots near "
-                             "omega = " + std::to_string(omega) + " rad/s");
+    throw std::runtime_error(
+        "BisectClampedFrequency: the Sturm count has no finite pivots near omega = " +
+        std::to_string(omega) + " rad/s");
   };
   // Start at a lower bound of omega_n: the Rayleigh quotient of the zigzag phi_j = (-1)^j, the
   // shape the highest modes are close to (omega_n^2 >= x^T K x / x^T M x for every x).

@@ -10,14 +10,15 @@
 //    on the Sturm count. The top of the spectrum clusters (modes n - 3..n - 1 of a uniform boom
 //    lie within 4e-4 of each other at n = 300; on a stepped boom with a tip mass mode n is 4e-5
 //    from mode n - 1 at n = 1000), where Lanczos would converge slowly and give a lower bound;
-//    the count does not depend on the gaps, and its upper end bounds omega_n from above. The armature recursion of rfe/planar_chain.h factorises the clamped block of
-//    H(0) + diag(a), with H(0)'s block = M (docs/rfe-model.md sec. 5), as L D L^T: each step of
-//    its inertia pass (Featherstone, Rigid Body Dynamics Algorithms, 2008, sec. 7.3) eliminates
-//    the most distal joint left from the quadratic form, a Gaussian elimination step with the
-//    pivot D_i (no row exchange, so it holds for an indefinite matrix as long as no D_i is 0).
-//    With a = -tau c (tau = 1/omega^2) the matrix is M - tau K =
-//    K^1/2 (A - tau I) K^1/2, and by Sylvester's law of inertia its number of negative pivots is
-//    the number of mu_k < tau, i.e. of clamped modes with omega_k > omega. O(n) per count.
+//    the count does not depend on the gaps, and its upper end bounds omega_n from above.
+//    The armature recursion of rfe/planar_chain.h factorises the clamped block of H(0) +
+//    diag(a), with H(0)'s block = M (docs/rfe-model.md sec. 5), as L D L^T: each step of its
+//    inertia pass (Featherstone, Rigid Body Dynamics Algorithms, 2008, sec. 7.3) eliminates the
+//    most distal joint left from the quadratic form, a Gaussian elimination step with the pivot
+//    D_i (no row exchange, so it holds for an indefinite matrix as long as no D_i is 0). With
+//    a = -tau c (tau = 1/omega^2) the matrix is M - tau K = K^1/2 (A - tau I) K^1/2, and by
+//    Sylvester's law of inertia its number of negative pivots is the number of mu_k < tau, i.e.
+//    of clamped modes with omega_k > omega. O(n) per count.
 //
 // The model only needs its rfes and sdes: RfeModel::Build calls these before its damping is set.
 
