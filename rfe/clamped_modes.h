@@ -8,7 +8,7 @@
 //    O(n); the lowest modes are its largest, well separated mu (as modal/modal_analysis.h).
 //  - Any single frequency, in particular the highest omega_n, and a bracket around it: bisection
 //    on the Sturm count. The top of the spectrum clusters (modes n - 3..n - 1 of a uniform boom
-//    lie within 4e-4 of each other at n = 300; on a stepped boom with a tip mass mode n is 4e-5
+//    lie within 5e-4 of each other at n = 300; on a stepped boom with a tip mass mode n is 4e-5
 //    from mode n - 1 at n = 1000), where Lanczos would converge slowly and give a lower bound;
 //    the count does not depend on the gaps, and its upper end bounds omega_n from above.
 //    The armature recursion of rfe/planar_chain.h factorises the clamped block of H(0) +

@@ -165,7 +165,7 @@ TEST(ClampedModes, HighestFrequencyOfAUniformChainMatchesTheDenseGeneralizedSolv
   // omega_n from K v = omega^2 M v directly (Eigen: Cholesky of M, then the standard problem), an
   // independent route from the inverse form, and the energy quotient of its eigenvector
   // (tests/support/clamped_reference.h). On this uniform boom mode n stands 22 % above mode n - 1
-  // (modes n - 3..n - 1 lie within 4e-4 of each other at n = 300), and an isolated top eigenvalue
+  // (modes n - 3..n - 1 lie within 5e-4 of each other at n = 300), and an isolated top eigenvalue
   // is accurate in this form: measured 2e-13 against the bisection, so 1e-10 applies to both.
   // (On the stepped boom with its tip mass mode n is itself in the cluster, 4e-5 from mode n - 1
   // at n = 1000, and the dense eigenvalues there are off by up to 3e-9 at n = 200: that case is
