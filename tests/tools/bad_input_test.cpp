@@ -168,6 +168,9 @@ const BadFile kBadFiles[] = {
     {"aframe_onshore_table.toml", "5:2", "deck", "a known top-level table", "an unknown key"},
     {"aframe_objective_onshore_channel.toml", "7:11", "objective.channel",
      "an output channel of the aframe crane", "\"elongation_ratio\""},
+    {"modal_damping_ratios_too_many.toml", "5:24", "boom.modal_damping_ratios",
+     "at most 100 ratios (the lowest modes; higher_mode_damping_ratio bounds the rest)",
+     "101 ratios"},
     // Telescopic model files ([crane] kind = "telescopic"): its keys and the boom's overlaps.
     {"telescopic_foot_two_numbers.toml", "6:8", "slewing.foot",
      "a point [x, y, z] of three numbers (m) in the upper structure's frame", "2 numbers"},

@@ -57,6 +57,7 @@ const std::string kDefaultKind = "onshore";
 // Upper bound of the element count: the CLI's --elements range (a full RFE model of 1e5 sdes
 // already needs minutes per lift; 2e9 made `rfekit modes` hang).
 constexpr int kMaxElements = 100000;
+constexpr std::size_t kMaxModalDampingRatios = 100;  // boom.modal_damping_ratios
 
 using Position = toml::source_position;
 
@@ -449,6 +450,14 @@ void ReadDampingModel(const TableView& boom, rfe::BeamSpec& spec) {
     if (spec.modal_damping_ratios.empty()) {
       boom.FailAt("modal_damping_ratios", "at least one damping ratio (of clamped mode 1)",
                   "an empty array");
+    }
+    // The model's build grows with the ratios given (Lanczos O(n r^2), the n x r correction): a
+    // bound that no boom needs keeps a long list from exhausting time and memory.
+    if (spec.modal_damping_ratios.size() > kMaxModalDampingRatios) {
+      boom.FailAt("modal_damping_ratios",
+                  "at most " + std::to_string(kMaxModalDampingRatios) +
+                      " ratios (the lowest modes; higher_mode_damping_ratio bounds the rest)",
+                  std::to_string(spec.modal_damping_ratios.size()) + " ratios");
     }
     const std::optional<double> zh = boom.OptionalReal("higher_mode_damping_ratio", ratio);
     if (!zh) {
