@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/SparseCore>
@@ -214,6 +215,20 @@ void SpatialRfeModel::ApplyMass(const Eigen::Ref<const Eigen::VectorXd>& x,
     moment += rfes_[i].inertia.x() * y[Index(i, SpatialAxis::kTorsion)];
     y[Index(i, SpatialAxis::kTorsion)] = moment;
   }
+}
+
+SpatialChain SpatialChainOf(const SpatialRfeModel& model) {
+  std::vector<SpatialChainBody> bodies;
+  bodies.reserve(model.Rfes().size());
+  for (const SpatialRigidElement& r : model.Rfes()) {
+    bodies.push_back({r.length, r.mass, r.centroid, r.inertia});
+  }
+  std::vector<SpatialChainJoint> joints;
+  joints.reserve(model.Sdes().size());
+  for (const SpatialSpringDampingElement& s : model.Sdes()) {
+    joints.push_back({s.stiffness, s.damping});
+  }
+  return SpatialChain(std::move(bodies), std::move(joints));
 }
 
 }  // namespace rfekit::rfe

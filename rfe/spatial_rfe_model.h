@@ -17,6 +17,7 @@
 
 #include "rfe/beam.h"
 #include "rfe/rfe_model.h"
+#include "rfe/spatial_chain.h"
 
 namespace rfekit::rfe {
 
@@ -90,5 +91,13 @@ class SpatialRfeModel {
   std::vector<SpatialRigidElement> rfes_;
   std::vector<SpatialSpringDampingElement> sdes_;
 };
+
+// The discretised beam as a nonlinear spatial chain (docs/rfe-model.md sec. 14): rfe i is body
+// i (length, mass, centroid and the three principal inertias carried over), sde k is joint k
+// (the three stiffnesses and dampings about body x, y, z). The axes of the two agree (x along the
+// axis, y in the luffing plane, z = x cross y) and so does the joint convention's order of the
+// angles [torsion, lateral, luffing], so at phi = 0 the chain's linearisation is this model's
+// MassMatrix, StiffnessMatrix and DampingMatrix.
+SpatialChain SpatialChainOf(const SpatialRfeModel& model);
 
 }  // namespace rfekit::rfe

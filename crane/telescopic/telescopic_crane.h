@@ -26,8 +26,9 @@ class TelescopicCrane final : public CraneDefinition {
     return "telescopic truck crane slewing its load to a target with no residual sway";
   }
   std::vector<std::string> Variants() const override { return {"acceleration"}; }
-  // The rigid boom only, until the spatial RFE boom exists (docs/telescopic-crane.md).
-  std::vector<BoomForm> Forms() const override { return {BoomForm::kRigid}; }
+  // The rigid boom and the full spatial RFE chain; the modal form (spatial modes turning with
+  // psi) is not built yet (docs/telescopic-crane.md).
+  std::vector<BoomForm> Forms() const override { return {BoomForm::kRigid, BoomForm::kFull}; }
   const ChannelTable& Outputs() const override { return OutputChannels(); }
   ChannelTable Drives(std::string_view variant) const override;
   std::vector<NamedTime> Times() const override;

@@ -2,10 +2,16 @@
 // (docs/telescopic-crane.md).
 #include "crane/telescopic/telescopic_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <span>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include "crane/parameter_table.h"
+#include "crane/static_solve.h"
 
 namespace rfekit::crane::telescopic {
 namespace {
@@ -99,9 +105,11 @@ const ChannelTable& OutputChannels() {
     add(kResidualEnergy, "residual_energy", "J",
         "the load's kinetic, gravity and rope strain energy above its rest at psi_T", true);
     add(kSheavePower, "sheave_power", "W", "power the moving sheave puts into the rope and load");
-    add(kDissipation, "dissipation", "W", "power lost in the rope's and the air's damping");
+    add(kDissipation, "dissipation", "W",
+        "power lost in the rope's and the air's damping (and the boom's sdes on the full form)");
     add(kTipLateral, "tip_lateral_deflection", "m",
-        "lateral (slewing-plane) deflection of the boom tip (0 on the rigid boom)", true);
+        "the tip's displacement from its undeformed position along the upper structure's "
+        "lateral direction R_z(psi) e_y (0 on the rigid boom)", true);
     return t;
   }();
   return table;
@@ -110,9 +118,12 @@ const ChannelTable& OutputChannels() {
 const ChannelTable& EnergyChannels() {
   static const ChannelTable table = [] {
     ChannelTable t;
-    t.Add({"kinetic", "J", "kinetic energy of the load"});
-    t.Add({"gravity", "J", "potential of gravity of the load (z = 0 on the slewing ring's plane)"});
+    t.Add({"kinetic", "J", "kinetic energy of the load (and of the boom on the full form)"});
+    t.Add({"gravity", "J",
+           "potential of gravity of the load (and of the boom on the full form; z = 0 on the "
+           "slewing ring's plane)"});
     t.Add({"rope", "J", "strain energy of the hoist rope"});
+    t.Add({"boom_elastic", "J", "strain energy of the boom's sdes (0 on the rigid boom)"});
     return t;
   }();
   return table;
@@ -125,6 +136,16 @@ const ChannelTable& DriveChannels() {
     return t;
   }();
   return table;
+}
+
+Eigen::Matrix3d LuffingRotation(const TelescopicParams& params) {
+  const double c = std::cos(params.slewing.luffing_angle), s = std::sin(params.slewing.luffing_angle);
+  Eigen::Matrix3d r;
+  // Columns: body x, y, z in {U}; z = x cross y = (0, -1, 0), det = +1.
+  r << c, -s, 0.0,  //
+      0.0, 0.0, -1.0,  //
+      s, c, 0.0;
+  return r;
 }
 
 Vector3d TipAtZero(const TelescopicParams& params) {
@@ -140,21 +161,75 @@ TelescopicModel::TelescopicModel(const TelescopicParams& params, const ModelOpti
   if (options_.variant != "acceleration") {
     throw std::invalid_argument("variant must be acceleration, got '" + options_.variant + "'");
   }
-  if (options_.form != BoomForm::kRigid) {
+  if (options_.form == BoomForm::kModal) {
     throw std::invalid_argument(
-        std::string("boom form '") + ToString(options_.form) +
-        "' of the telescopic crane needs the spatial RFE boom, which is not built yet: the "
-        "telescopic crane runs on the rigid boom (--boom rigid, or --modes 0)");
+        "boom form 'modal' of the telescopic crane (spatial modes turning with psi) is not built "
+        "yet: the telescopic crane runs on the rigid boom (--boom rigid, or --modes 0) or the "
+        "full RFE chain (--boom full)");
   }
   ValidateParams(params);
   rope_stiffness_ = params.rope.EA / params.rope.length;
   const double m = params.load.mass, g = params.gravity;
   const double stretch = StaticStretch();
+  highest_frequency_ = RopeFrequency();
+  tip_at_rest_ = TipAtZero(params);
+  if (options_.form == BoomForm::kFull) BuildFullBoom();
   // At rest: kinetic 0, gravity m g z_eq, rope 1/2 k dl^2 with dl the static stretch.
   equilibrium_energy_ =
       m * g * EquilibriumAt(params.slewing.target).z() + 0.5 * rope_stiffness_ * stretch * stretch;
-  x0_ = VectorXd::Zero(6);
-  x0_.head<3>() = EquilibriumAt(0.0);
+  const int dof = Dof();
+  x0_ = VectorXd::Zero(2 * dof);
+  const int nphi = dof - 3;  // 0 on the rigid boom
+  x0_.head(nphi) = phi0_;
+  x0_.segment<3>(nphi) = EquilibriumAt(0.0);
+}
+
+void TelescopicModel::BuildFullBoom() {
+  rfe::BeamSpec spec = params_.boom;
+  if (options_.elements > 0) spec.elements = options_.elements;
+  beam_ = std::make_shared<const rfe::SpatialRfeModel>(rfe::SpatialRfeModel::Build(spec));
+  chain_ = std::make_shared<const rfe::SpatialChain>(rfe::SpatialChainOf(*beam_));
+  const rfe::SpatialChain& chain = *chain_;
+  const int nq = chain.Dofs();
+
+  // The highest natural frequency of the linearised chain (foot clamped, no gravity): for the
+  // RK4 stability note only (the full form integrates with CVODE BDF).
+  const rfe::SpatialChainLinearisation lin = rfe::LinearizeSpatialChain(chain);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      lin.stiffness, lin.mass, Eigen::EigenvaluesOnly);
+  if (eig.info() == Eigen::Success) {
+    highest_frequency_ = std::max(highest_frequency_, std::sqrt(eig.eigenvalues().maxCoeff()));
+  }
+
+  // Static equilibrium at psi = 0: the chain's bias (RNEA at zero rates and accelerations:
+  // gravity, the sde springs and the hanging load's weight m_N g pulling the tip straight down)
+  // vanishes. The base is the unturned foot.
+  rfe::SpatialChainBase base;
+  base.rotation = LuffingRotation(params_);
+  base.position = params_.slewing.foot;
+  const Vector3d gravity(0.0, 0.0, -params_.gravity);
+  const rfe::SpatialPointForce weight{chain.Length(),
+                                      Vector3d(0.0, 0.0, -params_.load.mass * params_.gravity)};
+  rfe::SpatialChainWorkspace ws(chain);
+  const VectorXd rest = VectorXd::Zero(nq);
+  const auto residual = [&](const VectorXd& z, VectorXd* r) {
+    r->resize(nq);
+    rfe::SpatialChainBiasForces(chain, ws, base, z, rest, gravity, std::span<const rfe::SpatialPointForce>(&weight, 1), *r);
+  };
+  // rad: the size of an sde's rotation under the boom's weight is 1e-4 .. 1e-3; the scale sets
+  // the difference step (1e-7 of it) and the convergence test (a step below 1e-12 of it).
+  const VectorXd scale = VectorXd::Constant(nq, 1e-3);
+  phi0_ = VectorXd::Zero(nq);
+  double final_residual = 0.0;
+  try {
+    static_iterations_ = SolveNewton(residual, scale, &phi0_, &final_residual);
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error(
+        "the static deflection of the telescopic boom at t = 0 did not converge (is the boom "
+        "stiff enough to carry its weight and the load?)");
+  }
+  rfe::SpatialChainKinematics(chain, base, phi0_, rest, ws);
+  tip_at_rest_ = ws.joint[chain.BodyCount()];
 }
 
 double TelescopicModel::StaticStretch() const {
@@ -166,16 +241,24 @@ double TelescopicModel::RopeFrequency() const {
 }
 
 Vector3d TelescopicModel::EquilibriumAt(double psi) const {
-  const Vector3d tip0 = TipAtZero(params_);
+  const Vector3d& tip0 = tip_at_rest_;
   const double c = std::cos(psi), s = std::sin(psi);
   return Vector3d(c * tip0.x() - s * tip0.y(), s * tip0.x() + c * tip0.y(),
                   tip0.z() - params_.rope.length - StaticStretch());
 }
 
 std::string TelescopicModel::StateName(int i) const {
-  static const char* names[] = {"x_N", "y_N", "z_N", "x_N_dot", "y_N_dot", "z_N_dot"};
-  if (i < 0 || i >= 6) return "x[" + std::to_string(i) + "]";
-  return names[i];
+  // Rigid: [x_N, y_N, z_N, rates]; full: [phi_x_k, phi_y_k, phi_z_k (k = 1..n), x_N, y_N, z_N,
+  // rates] with x torsion, y lateral and z luffing bending of sde k.
+  static const char* load[] = {"x_N", "y_N", "z_N"};
+  static const char* axis[] = {"phi_x_", "phi_y_", "phi_z_"};
+  const int dof = Dof();
+  if (i < 0 || i >= 2 * dof) return "x[" + std::to_string(i) + "]";
+  const int j = i % dof;
+  const std::string rate = i >= dof ? "_dot" : "";
+  const int nphi = dof - 3;
+  if (j >= nphi) return load[j - nphi] + rate;
+  return axis[j % 3] + std::to_string(j / 3 + 1) + rate;
 }
 
 }  // namespace rfekit::crane::telescopic

@@ -6,11 +6,16 @@
 //
 // Drive (variant "acceleration"): the slewing acceleration psi'' prescribed by a drive function
 // on [0, T], zero after T. psi and psi' are then known functions of time (the drive's integrals,
-// exact), so the state is the load's alone:
-//   x = [x_N, y_N, z_N, x_N', y_N', z_N']   (inertial frame {0}, z up, origin on the slewing axis)
-// Forms: the rigid boom (m = 0), whose tip is r_T(t) = R_z(psi(t)) (A + L e_b),
-// e_b = (cos theta, 0, sin theta). The spatial modal and full RFE forms need the spatial RFE boom
-// and are not built yet (Build rejects them, naming the form).
+// exact), so they are not states.
+// Forms:
+//   rigid (m = 0): the tip is r_T(t) = R_z(psi(t)) (A + L e_b), e_b = (cos theta, 0, sin theta);
+//     the state is the load's alone, x = [x_N, y_N, z_N, x_N', y_N', z_N'] (inertial frame {0},
+//     z up, origin on the slewing axis).
+//   full: the boom is the spatial RFE chain (rfe::SpatialChainOf of rfe::SpatialRfeModel, n sdes
+//     with three rotational springs each), its foot piece prescribed by the slew (body 0 at
+//     R_z(psi) R_luff, docs/telescopic-crane.md "The full RFE form"); the state is
+//     x = [phi (3n), r_N (3), phi' (3n), r_N' (3)], phi per sde [torsion, lateral, luffing].
+// The spatial modal form is not built yet (Build rejects it, naming the form).
 
 #include <memory>
 #include <string>
@@ -19,6 +24,8 @@
 
 #include "crane/crane_model.h"
 #include "crane/telescopic/telescopic_params.h"
+#include "rfe/spatial_chain.h"
+#include "rfe/spatial_rfe_model.h"
 
 namespace rfekit::crane::telescopic {
 
@@ -28,34 +35,43 @@ enum Output : int {
   kRopeForce, kRopeElongation, kResidualEnergy, kSheavePower, kDissipation, kTipLateral,
   kOutputCount
 };
-enum Energy : int { kKinetic, kGravity, kRope, kEnergyCount };
+enum Energy : int { kKinetic, kGravity, kRope, kBoomElastic, kEnergyCount };
 
 const ChannelTable& OutputChannels();
 const ChannelTable& EnergyChannels();
 const ChannelTable& DriveChannels();  // psi'' (rad/s^2)
 
-// The boom's geometry in the upper structure's frame {U} at psi = 0: the tip r_T(0) = A + L e_b.
+// The boom's geometry in the upper structure's frame {U} at psi = 0: the undeformed tip
+// r_T(0) = A + L e_b.
 Eigen::Vector3d TipAtZero(const TelescopicParams& params);
+// R_luff: the rotation that takes the chain's body axes to {U} for the undeformed boom: body x to
+// e_b = (cos theta, 0, sin theta), body y to the luffing plane's normal (-sin theta, 0, cos theta),
+// so body z = x cross y = (0, -1, 0) (a proper rotation, R_y(-theta)).
+Eigen::Matrix3d LuffingRotation(const TelescopicParams& params);
 
 class TelescopicModel final : public CraneModel {
  public:
-  // Throws std::invalid_argument on invalid options (a form other than rigid, an unknown
-  // variant) or parameters (naming the field).
+  // Throws std::invalid_argument on invalid options (the modal form, an unknown variant) or
+  // parameters (naming the field); std::runtime_error when the full form's static deflection at
+  // t = 0 does not converge.
   TelescopicModel(const TelescopicParams& params, const ModelOptions& options);
 
   std::string_view Kind() const override { return "telescopic"; }
   const ModelOptions& Options() const override { return options_; }
-  int Modes() const override { return 0; }
-  int Elements() const override { return params_.boom.elements; }
-  int Dof() const override { return 3; }  // the load
-  int StateSize() const override { return 6; }
+  int Modes() const override { return IsFull() ? Elements() : 0; }
+  int Elements() const override { return IsFull() ? chain_->JointCount() : params_.boom.elements; }
+  // The load's 3, plus 3 rotations per sde on the full form.
+  int Dof() const override { return 3 + (IsFull() ? chain_->Dofs() : 0); }
+  int StateSize() const override { return 2 * Dof(); }
   std::string StateName(int i) const override;
   const ChannelTable& Drives() const override { return DriveChannels(); }
   const ChannelTable& Outputs() const override { return OutputChannels(); }
   const ChannelTable& Energies() const override { return EnergyChannels(); }
   double StartTime() const override { return 0.0; }
   const Eigen::VectorXd& InitialState() const override { return x0_; }
-  double HighestFrequency() const override { return RopeFrequency(); }
+  // rad/s: the rope's bounce; on the full form the largest of it and the linearised chain's
+  // highest natural frequency (foot clamped).
+  double HighestFrequency() const override { return highest_frequency_; }
   double DefaultStep() const override { return params_.integration.dt; }
   double DefaultOutputStep() const override { return params_.integration.output_dt; }
   std::unique_ptr<System> MakeSystem() const override;
@@ -64,17 +80,37 @@ class TelescopicModel final : public CraneModel {
   double RopeStiffness() const { return rope_stiffness_; }  // N/m, k_r = EA / l_u
   double StaticStretch() const;                             // m, m_N g / k_r
   double RopeFrequency() const;                             // rad/s, sqrt(k_r / m_N)
-  // Where the load hangs at rest below the tip when the crane stands at psi (m).
+  // Where the load hangs at rest below the tip when the crane stands at psi (m): the initial rest
+  // turned by psi about z (on the full form the static deflection turns with the upper structure).
   Eigen::Vector3d EquilibriumAt(double psi) const;
+  // The tip at rest at psi = 0 (m): TipAtZero on the rigid boom, the statically deflected tip on
+  // the full form.
+  const Eigen::Vector3d& TipAtRest() const { return tip_at_rest_; }
+
+  // The full form's boom (null on the rigid form): the spatial RFE beam, its chain, and the
+  // static deflection phi (3n, rad) at t = 0 with its Newton iterations.
+  bool IsFull() const { return chain_ != nullptr; }
+  const rfe::SpatialRfeModel* Beam() const { return beam_.get(); }
+  const rfe::SpatialChain* Chain() const { return chain_.get(); }
+  const Eigen::VectorXd& StaticDeflection() const { return phi0_; }
+  int StaticIterations() const { return static_iterations_; }
   // The mechanical energy of the load (kinetic, gravity, rope strain) at rest at psi_T: the zero
   // of the residual energy (J).
   double EquilibriumEnergy() const { return equilibrium_energy_; }
 
  private:
+  void BuildFullBoom();  // the full form: beam, chain, static deflection, tip at rest
+
   TelescopicParams params_;
   ModelOptions options_;
   double rope_stiffness_ = 0.0;
   double equilibrium_energy_ = 0.0;
+  double highest_frequency_ = 0.0;
+  Eigen::Vector3d tip_at_rest_ = Eigen::Vector3d::Zero();
+  std::shared_ptr<const rfe::SpatialRfeModel> beam_;
+  std::shared_ptr<const rfe::SpatialChain> chain_;
+  Eigen::VectorXd phi0_;
+  int static_iterations_ = 0;
   Eigen::VectorXd x0_;
 };
 

@@ -96,16 +96,14 @@ TEST(TelescopicCrane, StartsAtRestBelowTheTip) {
   EXPECT_NEAR(xdot.tail<3>().norm(), 0.0, 1e-12);
 }
 
-TEST(TelescopicCrane, RejectsTheFormsNotBuiltYet) {
+TEST(TelescopicCrane, RejectsTheFormNotBuiltYet) {
   const TelescopicCrane crane{TelescopicParams{}};
   ModelOptions modal;
   modal.form = BoomForm::kModal;
   EXPECT_THROW(crane.Build(modal), std::invalid_argument);
-  ModelOptions full;
-  full.form = BoomForm::kFull;
-  EXPECT_THROW(crane.Build(full), std::invalid_argument);
   EXPECT_FALSE(crane.HasForm(BoomForm::kModal));
   EXPECT_TRUE(crane.HasForm(BoomForm::kRigid));
+  EXPECT_TRUE(crane.HasForm(BoomForm::kFull));  // tests/crane/telescopic_full_test.cpp
 }
 
 // A slow, small slew on a stiff rope: the linear pendulum. Lengths: l = l_u + the static stretch.
