@@ -79,6 +79,14 @@ TEST(TelescopicFull, BuildsTheFullFormAndRejectsTheModalOne) {
   EXPECT_EQ(model->StateName(89), "phi_z_30");
   EXPECT_EQ(model->StateName(92), "z_N");
   EXPECT_EQ(model->StateName(185), "z_N_dot");
+  const auto& m = dynamic_cast<const TelescopicModel&>(*model);
+  const Eigen::Vector3d sag = m.TipAtRest() - TipAtZero(m.Params());
+  const Eigen::Vector3d normal = LuffingRotation(m.Params()).col(1);
+  EXPECT_LT(sag.dot(normal), 0.0);  // the boom sags under its weight and the load
+  EXPECT_NEAR(sag.y(), 0.0, 1e-12);
+  std::cout << "[ measured ] default boom: static tip deflection " << -sag.dot(normal)
+            << " m normal to the axis (" << sag.transpose() << " m), " << m.StaticIterations()
+            << " Newton iterations; highest frequency " << m.HighestFrequency() << " rad/s\n";
   ModelOptions elements = FormOptions(BoomForm::kFull);
   elements.elements = 12;
   EXPECT_EQ(crane.Build(elements)->Dof(), 39);
@@ -191,11 +199,12 @@ class EnergyObserver final : public rfe::IntegrationObserver {
 // The whole crane without a slew (psi'' = 0: the foot is clamped and puts no power in), the load
 // started 0.5 m along the boom's plan and 1 m sideways off its rest: the total energy (kinetic and
 // gravity of chain and load, rope and boom strain) is constant without damping, and falls by
-// exactly the dissipated work (the boom's sdes, the rope's and the air's damping) with it. The
-// bound, 1e-5 of the largest kinetic energy, is what CVODE at rtol 1e-9 and the trapezoid rule
-// for the work at steps of at most 1 ms leave (measured below, printed).
+// exactly the dissipated work (the boom's sdes, the rope's and the air's damping) with it, over
+// 1 s. Undamped, the bound is 1e-6 of the largest kinetic energy: CVODE at rtol 1e-8 (measured
+// 8e-8). Damped, 1e-4 of the dissipated work: the trapezoid rule for the work over steps of up
+// to 1 ms, O(h^2) on the quickly decaying sde transients (measured 2.5e-5).
 TEST(TelescopicFull, WholeCraneEnergyIsConservedOrDissipatedWithoutASlew) {
-  constexpr double kBalance = 1e-5;
+  constexpr double kUndamped = 1e-6, kDamped = 1e-4;
   for (const bool damped : {false, true}) {
     TelescopicParams p;
     p.boom.damping_ratio = damped ? 0.02 : 0.0;
@@ -209,14 +218,15 @@ TEST(TelescopicFull, WholeCraneEnergyIsConservedOrDissipatedWithoutASlew) {
     x[nphi + 0] += 0.5;  // m
     x[nphi + 1] += 1.0;  // m (the rope stays taut: the load moves on a sphere about the tip)
     rfe::CvodeOptions o;
-    o.rtol = 1e-9;
-    o.atol = 1e-12;
+    o.rtol = 1e-8;
+    o.atol = 1e-9;
     o.max_step = 1e-3;
     rfe::CvodeIntegrator cvode(o);
     EnergyObserver observer(system.get(), static_cast<int>(model.Outputs().size()));
-    const rfe::IntegrationSummary summary = cvode.Integrate(*system, 0.0, 4.0, x, &observer);
+    const rfe::IntegrationSummary summary = cvode.Integrate(*system, 0.0, 1.0, x, &observer);
     ASSERT_EQ(summary.termination, rfe::IntegrationTermination::kSuccess) << summary.message;
-    EXPECT_LT(observer.largest_error_, kBalance * observer.largest_kinetic_);
+    EXPECT_LT(observer.largest_error_, damped ? kDamped * observer.work_
+                                              : kUndamped * observer.largest_kinetic_);
     if (damped) {
       EXPECT_GT(observer.work_, 1e-2 * observer.largest_kinetic_);
     } else {

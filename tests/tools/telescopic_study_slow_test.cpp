@@ -1,8 +1,11 @@
 // The telescopic crane's study (docs/telescopic-crane.md) on examples/telescopic.toml: the
 // optimiser must cut the residual sway of the naive trapezoid to at most 10 % (the issue's
-// acceptance; measured below 1e-5 m from 2.32 m), feasible, and the study must say that the
-// optimum was not replayed on a full model (the kind has only the rigid form so far) instead of
-// reporting a verification.
+// acceptance; measured below 1e-5 m from 2.32 m), feasible, and the study must replay the
+// rigid optimum on the full RFE form (the spatial chain): the replay must run and give a finite
+// residual sway. The rigid optimum is not expected to stay optimal on the elastic boom; the
+// relative difference and the replay's wall time are printed for docs/telescopic-crane.md.
+#include <cmath>
+#include <iostream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -33,10 +36,15 @@ TEST(TelescopicStudy, DefaultStudyCutsTheResidualSway) {
   EXPECT_LE(m.optimal.result.objective, 0.10 * m.initial.result.objective);
   EXPECT_TRUE(m.optimal.result.feasible);
   EXPECT_TRUE(summary.failed_checks.empty());
-  // No full model: no replay, and the result says why.
-  EXPECT_TRUE(m.verification.name.empty());
-  EXPECT_NE(m.verification_skipped.find("no full RFE model"), std::string::npos)
-      << m.verification_skipped;
+  // The replay on the full RFE form ran.
+  EXPECT_EQ(m.verification.name, "verification");
+  EXPECT_TRUE(m.verification.result.ok) << m.verification.result.integration.message;
+  EXPECT_TRUE(std::isfinite(m.verification.result.objective));
+  EXPECT_EQ(m.full_elements, 30);
+  std::cout << "[ measured ] rigid optimum " << m.optimal.result.objective
+            << " m, replayed on the full form " << m.verification.result.objective
+            << " m (relative difference " << m.relative_difference << "), replay "
+            << m.verify_seconds << " s, whole case " << m.wall_seconds << " s\n";
   // The end conditions hold exactly on the optimum.
   EXPECT_NEAR(m.optimal.result.MetricOr("final_angle"), crane.Params().slewing.target, 1e-10);
   EXPECT_NEAR(m.optimal.result.MetricOr("final_rate"), 0.0, 1e-12);
