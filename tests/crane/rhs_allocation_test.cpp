@@ -14,6 +14,7 @@
 #include "crane/boom.h"
 #include "crane/onshore/onshore_crane.h"
 #include "crane/simulator.h"
+#include "crane/telescopic/telescopic_crane.h"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
@@ -131,6 +132,33 @@ TEST(CraneAllocation, FullBoomWithModalDampingAllocatesNothing) {
             }),
             0);
   EXPECT_TRUE(xdot.allFinite());
+}
+
+// The telescopic crane's full form: the spatial chain's kinematics, forward dynamics and
+// energies in its right-hand side, outputs and energies allocate nothing.
+TEST(CraneAllocation, TelescopicFullFormAllocatesNothing) {
+#ifdef RFEKIT_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is interposed by the sanitizer";
+#endif
+  const telescopic::TelescopicCrane crane{telescopic::TelescopicParams{}};
+  const auto model = crane.Build({BoomForm::kFull, 0, 0, ""});
+  const DriveProblem problem = crane.Problem(*model);
+  const std::vector<optim::DriveFunction> drives =
+      problem.parameterisation.Build(problem.initial_decision);
+  auto system = model->MakeSystem();
+  system->SetDrives(drives);
+  const Eigen::VectorXd x = model->RepresentativeState();
+  Eigen::VectorXd xdot(x.size()), y(model->Outputs().size()), e(model->Energies().size());
+  EXPECT_EQ(Allocations([&] {
+              for (int k = 0; k < 100; ++k) {
+                const double t = 1.0 + 1e-3 * k;
+                system->Derivative(t, x, xdot);
+                system->Outputs(t, x, y);
+                system->Energies(t, x, e);
+              }
+            }),
+            0);
+  EXPECT_TRUE(xdot.allFinite() && y.allFinite() && e.allFinite());
 }
 
 INSTANTIATE_TEST_SUITE_P(
