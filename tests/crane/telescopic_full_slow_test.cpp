@@ -170,7 +170,8 @@ TEST(TelescopicFull, DefaultFullFormRunsTheNaiveTrapezoid) {
             << r.objective << " m, " << (f.objective - r.objective) / r.objective
             << "), max rope force " << Metric(f, "max_rope_force") << " N (rigid "
             << Metric(r, "max_rope_force") << "), largest |tip lateral| " << largest_lateral
-            << " m; wall " << seconds << " s, " << f.steps << " steps, " << f.rhs_evaluations
+            << " m; wall " << seconds << " s, " << f.steps << " steps ("
+            << f.integration.rejected_steps << " rejected), " << f.rhs_evaluations
             << " rhs, " << f.integration.jacobian_evaluations << " Jacobians\n";
 }
 
