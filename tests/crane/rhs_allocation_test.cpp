@@ -15,7 +15,6 @@
 #include "crane/onshore/onshore_crane.h"
 #include "crane/telescopic/telescopic_crane.h"
 #include "crane/simulator.h"
-#include "crane/telescopic/telescopic_crane.h"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \

@@ -119,9 +119,13 @@ std::vector<FailedCheck> CheckCase(const CaseResult& r, double verify_tolerance)
                crane::FormatNumber(r.optimal.result.objective, 7) + " on " + r.optimal.model +
                ": relative difference " + Number(100.0 * r.relative_difference) +
                " %, above the tolerance " + Number(100.0 * verify_tolerance) + " %",
-           "the reduced model does not represent the full one for this drive: use more modes "
-           "(--modes; rfekit reduction shows how many are needed) or --verify-tolerance if the "
-           "difference is acceptable"});
+           r.optimal.model == "rigid"
+               ? "the rigid boom leaves out the elasticity that matters for this drive: optimise "
+                 "on a modal form (--boom modal --modes m) where the crane kind has one, or "
+                 "accept the difference with --verify-tolerance"
+               : "the reduced model does not represent the full one for this drive: use more "
+                 "modes (--modes; rfekit reduction shows how many are needed) or "
+                 "--verify-tolerance if the difference is acceptable"});
     }
   }
   return failed;
