@@ -158,6 +158,12 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
     if (!crane.HasForm(c.form)) continue;  // a form the kind does not have yet
     say(std::string("bench: building ") + c.name);
     const auto model = crane.Build(FormOptions(c.form, c.elements, result.variant));
+    if (c.form == crane::BoomForm::kFull && c.elements != n && !model->MakeSystem()->HasPreconditioner()) {
+      // Without the O(n) Newton block (the telescopic crane's spatial chain, so far) CVODE
+      // factorises a dense Jacobian: five times the elements cost a hundred times more.
+      say(std::string("bench: ") + c.name + " left out: the full model has no O(n) Newton block");
+      continue;
+    }
     const crane::DriveProblem problem = crane.Problem(*model);
     const std::vector<optim::DriveFunction> drives =
         problem.parameterisation.Build(problem.initial_decision);
