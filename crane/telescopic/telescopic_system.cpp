@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
 #include <span>
 
 #include <Eigen/Core>
@@ -20,6 +19,26 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
+
+struct SlewState {
+  double psi = 0.0, psi_dot = 0.0, psi_ddot = 0.0;  // rad, rad/s, rad/s^2
+};
+
+// The slew at t, the same for every form: psi'' from the drive on [0, T] and zero after T; psi'
+// and psi its exact integrals from rest at psi = 0 (they continue linearly after T); all zero
+// without a drive. `cursor` is the drive's interval hint.
+SlewState SlewAt(std::span<const optim::DriveFunction> drives, double t, double t_end,
+                 int* cursor) {
+  SlewState slew;
+  if (drives.empty()) return slew;
+  const optim::DriveFunction& f = drives.front();
+  const double t_in = std::min(t, t_end);
+  const double rate = f.Integral(t_in, cursor);
+  slew.psi = f.DoubleIntegral(t_in, cursor) + rate * (t - t_in);
+  slew.psi_dot = rate;
+  slew.psi_ddot = t <= t_end ? f.Value(t, cursor) : 0.0;
+  return slew;
+}
 
 class TelescopicSystem final : public System {
  public:
@@ -58,22 +77,15 @@ class TelescopicSystem final : public System {
   }
 
  private:
-  // The slew at t: psi'' from the drive on [0, T] and zero after T; psi' and psi its exact
-  // integrals from rest at psi = 0 (psi and psi' continue linearly after T). Kept for the next
-  // call at the same t (RK4's middle stages share their time).
+  // The slew at t (SlewAt) and the tip it moves, kept for the next call at the same t (RK4's
+  // middle stages share their time).
   void Slew(double t) {
     if (t == time_) return;
     time_ = t;
-    if (drives_.empty()) {
-      psi_ = psi_dot_ = psi_ddot_ = 0.0;
-    } else {
-      const optim::DriveFunction& f = drives_.front();
-      const double t_in = std::min(t, t_end_);
-      const double rate = f.Integral(t_in, &cursor_);
-      psi_ = f.DoubleIntegral(t_in, &cursor_) + rate * (t - t_in);
-      psi_dot_ = rate;
-      psi_ddot_ = t <= t_end_ ? f.Value(t, &cursor_) : 0.0;
-    }
+    const SlewState slew = SlewAt(drives_, t, t_end_, &cursor_);
+    psi_ = slew.psi;
+    psi_dot_ = slew.psi_dot;
+    psi_ddot_ = slew.psi_ddot;
     const double c = std::cos(psi_), s = std::sin(psi_);
     // r_T = R_z(psi) r_T(0), v_T = psi' e_z x r_T (tip0_ has y = 0 in {U}).
     tip_ = Vector3d(c * tip0_.x() - s * tip0_.y(), s * tip0_.x() + c * tip0_.y(), tip0_.z());
@@ -142,12 +154,6 @@ class TelescopicSystem final : public System {
 };
 
 
-// The slew shared by the full form: psi'' from the drive on [0, T], zero after; psi', psi its
-// exact integrals (as TelescopicSystem::Slew).
-struct SlewState {
-  double psi = 0.0, psi_dot = 0.0, psi_ddot = 0.0;  // rad, rad/s, rad/s^2
-};
-
 class TelescopicFullSystem final : public System {
  public:
   explicit TelescopicFullSystem(const TelescopicModel& model)
@@ -202,16 +208,7 @@ class TelescopicFullSystem final : public System {
   void Slew(double t) {
     if (t == time_) return;
     time_ = t;
-    if (drives_.empty()) {
-      slew_ = SlewState();
-    } else {
-      const optim::DriveFunction& f = drives_.front();
-      const double t_in = std::min(t, t_end_);
-      const double rate = f.Integral(t_in, &cursor_);
-      slew_.psi = f.DoubleIntegral(t_in, &cursor_) + rate * (t - t_in);
-      slew_.psi_dot = rate;
-      slew_.psi_ddot = t <= t_end_ ? f.Value(t, &cursor_) : 0.0;
-    }
+    slew_ = SlewAt(drives_, t, t_end_, &cursor_);
     const double c = std::cos(slew_.psi), s = std::sin(slew_.psi);
     Eigen::Matrix3d rz;
     rz << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
