@@ -1,8 +1,8 @@
 #pragma once
 // The telescopic truck crane slewing its load to a target with no residual sway (the paper's part
-// II, DESIGN of the project: docs/telescopic-crane.md) as a crane::CraneDefinition: its channels,
-// its forms (TelescopicModel) and its drive problem — the three-phase slewing acceleration with
-// the coasting phase at psi'' = 0 and the end conditions psi(T) = psi_T, psi'(T) = 0 eliminated
+// II; docs/telescopic-crane.md) as a crane::CraneDefinition: its channels, its forms
+// (TelescopicModel) and its drive problem — the three-phase slewing acceleration with the
+// coasting phase at psi'' = 0 and the end conditions psi(T) = psi_T, psi'(T) = 0 eliminated
 // exactly; the residual sway after T as the functional.
 
 #include <memory>

@@ -1,5 +1,5 @@
 // The telescopic crane on the rigid boom (docs/telescopic-crane.md) against references the code
-// did not produce: the independent implementation's values in the project's design, the naive
+// did not produce: an independent implementation's values (docs/telescopic-crane.md), the naive
 // trapezoid's closed form, the input-shaping result, the linear pendulum's closed form, and the
 // energy balance of the load.
 #include <cmath>
@@ -55,9 +55,10 @@ double Metric(const SimulationResult& r, const std::string& name) {
   return std::nan("");
 }
 
-// DESIGN's reference (an independent implementation of the rigid-boom acceleration variant, RK4
-// at 1 ms; 0.5 ms agrees to 7 digits), at the defaults with the naive trapezoid. The values are
-// given to 5-6 digits: the tolerances are half a unit of the last digit given.
+// The independent reference of docs/telescopic-crane.md, "Verification" (an implementation of the
+// rigid-boom acceleration variant written apart from this code, RK4 at 1 ms; 0.5 ms agrees to 7
+// digits), at the defaults with the naive trapezoid. The values are given to 5-6 digits: the
+// tolerances are half a unit of the last digit given.
 TEST(TelescopicCrane, NaiveTrapezoidMatchesTheIndependentReference) {
   const TelescopicCrane crane{TelescopicParams{}};
   ASSERT_DOUBLE_EQ(crane.Params().BoomLength(), 30.0);  // 10.5 + 9 + 8 + 7 - 3 x 1.5

@@ -1,5 +1,5 @@
 #pragma once
-// Maps of base functions (docs/map.md; DESIGN §5.4): optimal drives computed in advance over a
+// Maps of base functions (docs/map.md): optimal drives computed in advance over a
 // full tensor grid of operating conditions, each axis a numeric model-file key with its values.
 // Every grid node is one RunCase on the node's crane (a pure function of the crane and the
 // options), started from the kind's initial drive, so a node's numbers never depend on which

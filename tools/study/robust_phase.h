@@ -1,5 +1,5 @@
 #pragma once
-// A drive robust to the wave's phase at the start of the lift (DESIGN §5.4, docs/map.md "Robust
+// A drive robust to the wave's phase at the start of the lift (docs/map.md "Robust
 // drives"): the operator does not choose the phase, so minimise the worst case of Omega over K
 // evenly spaced start phases, every constraint imposed at every one of them, and compare the
 // robust drive with the nominal optimum (the model's own phase) over a fine phase grid.
