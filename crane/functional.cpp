@@ -122,6 +122,18 @@ void Criteria::AddMetric(std::string name, FunctionalSpec functional, std::strin
   metrics.push_back({std::move(name), std::move(functional), std::move(unit), std::move(description)});
 }
 
+void Criteria::AddNeverNegativeCheck(std::string name, std::string channel, std::string unit,
+                                     std::string description) {
+  ConstraintSpec k;
+  k.name = std::move(name);
+  k.functional = FunctionalSpec::MinOver(std::move(channel));
+  k.bound = Bound::kLower;
+  k.limit = 0.0;
+  k.unit = std::move(unit);
+  k.description = std::move(description);
+  checks.push_back(std::move(k));
+}
+
 void Criteria::Validate(const ChannelTable& outputs) const {
   const auto check_functional = [&](const FunctionalSpec& f, const std::string& what) {
     if (f.statistic == Statistic::kCustom) {

@@ -144,6 +144,10 @@ struct Criteria {
                      std::string unit, double scale, double margin, std::string description);
   void AddMetric(std::string name, FunctionalSpec functional, std::string unit,
                  std::string description);
+  // Appends the plausibility check "channel never negative over the whole run" (a rope never
+  // pushes, a deck never pulls: tension-only models a physical run cannot break).
+  void AddNeverNegativeCheck(std::string name, std::string channel, std::string unit,
+                             std::string description);
 
   // Throws std::invalid_argument naming the functional, constraint or metric that refers to a
   // channel `outputs` lacks, or that has a bad value (scale <= 0, negative margin, duplicate name).

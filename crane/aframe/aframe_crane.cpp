@@ -69,14 +69,7 @@ Criteria AFrameCrane::DefaultCriteria(std::string_view variant) const {
   metric("max_rope_force", FunctionalSpec::MaxOver("rope_force", window), "N", "largest rope tension");
   metric("max_frame_moment", FunctionalSpec::MaxAbsOver("frame_moment", window), "N m",
          "largest moment of the cylinders about the hinge");
-  ConstraintSpec pushed;
-  pushed.name = "rope_never_pushed";
-  pushed.functional = FunctionalSpec::MinOver("rope_force");
-  pushed.bound = Bound::kLower;
-  pushed.limit = 0.0;
-  pushed.unit = std::string("N");
-  pushed.description = std::string("rope tension never negative");
-  c.checks.push_back(std::move(pushed));
+  c.AddNeverNegativeCheck("rope_never_pushed", "rope_force", "N", "rope tension never negative");
   c.t_end = T;
   return c;
 }

@@ -265,18 +265,9 @@ Criteria OnshoreCrane::DefaultCriteria(std::string_view variant) const {
 
   // A rope never pushes and a deck never pulls (tension-only models): a run that breaks either
   // is not physical.
-  const auto check = [&](std::string name, std::string channel, std::string description) {
-    ConstraintSpec k;
-    k.name = std::move(name);
-    k.functional = FunctionalSpec::MinOver(std::move(channel));
-    k.bound = Bound::kLower;
-    k.limit = 0.0;
-    k.unit = std::string("N");  // (not = "N": a false -Wrestrict of GCC 12 at -O3)
-    k.description = std::move(description);
-    c.checks.push_back(std::move(k));
-  };
-  check("rope_never_pushed", "rope_force", "hoist-rope tension never negative");
-  check("deck_never_pulled", "contact_force", "deck contact force never negative");
+  c.AddNeverNegativeCheck("rope_never_pushed", "rope_force", "N", "hoist-rope tension never negative");
+  c.AddNeverNegativeCheck("deck_never_pulled", "contact_force", "N",
+                          "deck contact force never negative");
   c.t_end = lift.t_B;
   return c;
 }

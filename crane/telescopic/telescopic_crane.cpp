@@ -87,14 +87,7 @@ Criteria TelescopicCrane::DefaultCriteria(std::string_view variant) const {
          "largest horizontal distance of the load from below the tip during the slew");
   metric("max_rope_force", FunctionalSpec::MaxOver("rope_force"), "N", "largest rope tension");
   metric("min_rope_force", FunctionalSpec::MinOver("rope_force"), "N", "smallest rope tension");
-  ConstraintSpec pushed;
-  pushed.name = "rope_never_pushed";
-  pushed.functional = FunctionalSpec::MinOver("rope_force");
-  pushed.bound = Bound::kLower;
-  pushed.limit = 0.0;
-  pushed.unit = std::string("N");
-  pushed.description = std::string("rope tension never negative");
-  c.checks.push_back(std::move(pushed));
+  c.AddNeverNegativeCheck("rope_never_pushed", "rope_force", "N", "rope tension never negative");
   c.t_end = T_end;
   return c;
 }
