@@ -26,9 +26,11 @@ class TelescopicCrane final : public CraneDefinition {
     return "telescopic truck crane slewing its load to a target with no residual sway";
   }
   std::vector<std::string> Variants() const override { return {"acceleration"}; }
-  // The rigid boom and the full spatial RFE chain; the modal form (spatial modes turning with
-  // psi) is not built yet (docs/telescopic-crane.md).
-  std::vector<BoomForm> Forms() const override { return {BoomForm::kRigid, BoomForm::kFull}; }
+  // The rigid boom, the spatial modes turning with psi (the default, m = 3) and the full spatial
+  // RFE chain (docs/telescopic-crane.md).
+  std::vector<BoomForm> Forms() const override {
+    return {BoomForm::kRigid, BoomForm::kModal, BoomForm::kFull};
+  }
   const ChannelTable& Outputs() const override { return OutputChannels(); }
   ChannelTable Drives(std::string_view variant) const override;
   std::vector<NamedTime> Times() const override;

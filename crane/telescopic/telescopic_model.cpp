@@ -6,8 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 #include <span>
+#include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "crane/parameter_table.h"
@@ -106,7 +108,8 @@ const ChannelTable& OutputChannels() {
         "the load's kinetic, gravity and rope strain energy above its rest at psi_T", true);
     add(kSheavePower, "sheave_power", "W", "power the moving sheave puts into the rope and load");
     add(kDissipation, "dissipation", "W",
-        "power lost in the rope's and the air's damping (and the boom's sdes on the full form)");
+        "power lost in the rope's and the air's damping (and the boom's sdes on the modal and "
+        "full forms)");
     add(kTipLateral, "tip_lateral_deflection", "m",
         "the tip's displacement from its undeformed position along the upper structure's "
         "lateral direction R_z(psi) e_y (0 on the rigid boom)", true);
@@ -118,12 +121,15 @@ const ChannelTable& OutputChannels() {
 const ChannelTable& EnergyChannels() {
   static const ChannelTable table = [] {
     ChannelTable t;
-    t.Add({"kinetic", "J", "kinetic energy of the load (and of the boom on the full form)"});
+    t.Add({"kinetic", "J",
+           "kinetic energy of the load (and of the boom on the modal and full forms)"});
     t.Add({"gravity", "J",
-           "potential of gravity of the load (and of the boom on the full form; z = 0 on the "
-           "slewing ring's plane)"});
+           "potential of gravity of the load (and of the boom on the modal and full forms; z = 0 "
+           "on the slewing ring's plane)"});
     t.Add({"rope", "J", "strain energy of the hoist rope"});
-    t.Add({"boom_elastic", "J", "strain energy of the boom's sdes (0 on the rigid boom)"});
+    t.Add({"boom_elastic", "J",
+           "strain energy of the boom's sdes (of its modes on the modal form; 0 on the rigid "
+           "boom)"});
     return t;
   }();
   return table;
@@ -161,12 +167,6 @@ TelescopicModel::TelescopicModel(const TelescopicParams& params, const ModelOpti
   if (options_.variant != "acceleration") {
     throw std::invalid_argument("variant must be acceleration, got '" + options_.variant + "'");
   }
-  if (options_.form == BoomForm::kModal) {
-    throw std::invalid_argument(
-        "boom form 'modal' of the telescopic crane (spatial modes turning with psi) is not built "
-        "yet: the telescopic crane runs on the rigid boom (--boom rigid, or --modes 0) or the "
-        "full RFE chain (--boom full)");
-  }
   ValidateParams(params);
   rope_stiffness_ = params.rope.EA / params.rope.length;
   const double m = params.load.mass, g = params.gravity;
@@ -174,6 +174,7 @@ TelescopicModel::TelescopicModel(const TelescopicParams& params, const ModelOpti
   highest_frequency_ = RopeFrequency();
   tip_at_rest_ = TipAtZero(params);
   if (options_.form == BoomForm::kFull) BuildFullBoom();
+  if (options_.form == BoomForm::kModal) BuildModalBoom();
   // At rest: kinetic 0, gravity m g z_eq, rope 1/2 k dl^2 with dl the static stretch.
   equilibrium_energy_ =
       m * g * EquilibriumAt(params.slewing.target).z() + 0.5 * rope_stiffness_ * stretch * stretch;
@@ -232,6 +233,45 @@ void TelescopicModel::BuildFullBoom() {
   tip_at_rest_ = ws.joint[chain.BodyCount()];
 }
 
+void TelescopicModel::BuildModalBoom() {
+  rfe::BeamSpec spec = params_.boom;
+  if (options_.elements > 0) spec.elements = options_.elements;
+  beam_ = std::make_shared<const rfe::SpatialRfeModel>(rfe::SpatialRfeModel::Build(spec));
+  const int n = beam_->ElementCount();
+  if (options_.modes > 3 * n) {
+    throw std::invalid_argument(
+        "modes = " + std::to_string(options_.modes) +
+        " must be at most 3 n = " + std::to_string(3 * n) +
+        " (three rotations per sde of the spatial boom, n = " + std::to_string(n) + " sdes)");
+  }
+  chain_ = std::make_shared<const rfe::SpatialChain>(rfe::SpatialChainOf(*beam_));
+  const Vector3d gravity(0.0, 0.0, -params_.gravity);
+  auto basis = std::make_shared<modal::SlewingModalBasis>(
+      modal::ComputeSlewingModalBasis(*chain_, modal::SpatialModalAnalysis(*beam_, options_.modes),
+                                      LuffingRotation(params_), params_.slewing.foot, gravity));
+  highest_frequency_ = std::max(highest_frequency_, basis->modes.omega.maxCoeff());
+  // Static deflection at psi = 0 with the load hanging straight down (the rope's pull on the tip
+  // F_U = -m_N g e_z): (Lambda + K_g - F_z G_z) p0 = -c_g + F_z T^T e_z, the linear statics of
+  // the modal equations (modal/spatial_modes.h).
+  const double f_z = -params_.load.mass * params_.gravity;
+  const Eigen::MatrixXd k_static =
+      basis->stiffness + basis->gravity_stiffness - f_z * basis->tip_curvature[2];
+  const VectorXd load = -basis->gravity_load + f_z * basis->tip_shapes.row(2).transpose();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(k_static);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+    throw std::runtime_error(
+        "the modal telescopic boom is not stable under its weight and the load (its static "
+        "stiffness is not positive definite)");
+  }
+  phi0_ = ldlt.solve(load);
+  const VectorXd& p = phi0_;
+  tip_at_rest_ = basis->tip + basis->tip_shapes * p;
+  for (int a = 0; a < 3; ++a) {
+    tip_at_rest_[a] += 0.5 * p.dot(basis->tip_curvature[static_cast<size_t>(a)] * p);
+  }
+  modal_ = std::move(basis);
+}
+
 double TelescopicModel::StaticStretch() const {
   return params_.load.mass * params_.gravity / rope_stiffness_;
 }
@@ -249,7 +289,8 @@ Vector3d TelescopicModel::EquilibriumAt(double psi) const {
 
 std::string TelescopicModel::StateName(int i) const {
   // Rigid: [x_N, y_N, z_N, rates]; full: [phi_x_k, phi_y_k, phi_z_k (k = 1..n), x_N, y_N, z_N,
-  // rates] with x torsion, y lateral and z luffing bending of sde k.
+  // rates] with x torsion, y lateral and z luffing bending of sde k; modal: [p_1 .. p_m, x_N,
+  // y_N, z_N, rates].
   static const char* load[] = {"x_N", "y_N", "z_N"};
   static const char* axis[] = {"phi_x_", "phi_y_", "phi_z_"};
   const int dof = Dof();
@@ -258,6 +299,7 @@ std::string TelescopicModel::StateName(int i) const {
   const std::string rate = i >= dof ? "_dot" : "";
   const int nphi = dof - 3;
   if (j >= nphi) return load[j - nphi] + rate;
+  if (IsModal()) return "p_" + std::to_string(j + 1) + rate;
   return axis[j % 3] + std::to_string(j / 3 + 1) + rate;
 }
 

@@ -15,7 +15,10 @@
 //     with three rotational springs each), its foot piece prescribed by the slew (body 0 at
 //     R_z(psi) R_luff, docs/telescopic-crane.md "The full RFE form"); the state is
 //     x = [phi (3n), r_N (3), phi' (3n), r_N' (3)], phi per sde [torsion, lateral, luffing].
-// The spatial modal form is not built yet (Build rejects it, naming the form).
+//   modal (m >= 1): the boom as m spatial modes of the clamped chain in the turning frame {U}
+//     (modal::SlewingModalBasis: centrifugal, Euler and Coriolis terms, gravity's and the rope's
+//     geometric stiffness; docs/telescopic-crane.md "The modal form"); the state is
+//     x = [p (m), r_N (3), p' (m), r_N' (3)].
 
 #include <memory>
 #include <string>
@@ -24,6 +27,7 @@
 
 #include "crane/crane_model.h"
 #include "crane/telescopic/telescopic_params.h"
+#include "modal/spatial_modes.h"
 #include "rfe/spatial_chain.h"
 #include "rfe/spatial_rfe_model.h"
 
@@ -51,17 +55,21 @@ Eigen::Matrix3d LuffingRotation(const TelescopicParams& params);
 
 class TelescopicModel final : public CraneModel {
  public:
-  // Throws std::invalid_argument on invalid options (the modal form, an unknown variant) or
-  // parameters (naming the field); std::runtime_error when the full form's static deflection at
-  // t = 0 does not converge.
+  // Throws std::invalid_argument on invalid options (an unknown variant, more modes than 3 per
+  // sde) or parameters (naming the field); std::runtime_error when the full form's static
+  // deflection at t = 0 does not converge or an eigen-solver fails.
   TelescopicModel(const TelescopicParams& params, const ModelOptions& options);
 
   std::string_view Kind() const override { return "telescopic"; }
   const ModelOptions& Options() const override { return options_; }
-  int Modes() const override { return IsFull() ? Elements() : 0; }
-  int Elements() const override { return IsFull() ? chain_->JointCount() : params_.boom.elements; }
-  // The load's 3, plus 3 rotations per sde on the full form.
-  int Dof() const override { return 3 + (IsFull() ? chain_->Dofs() : 0); }
+  int Modes() const override {
+    return IsFull() ? Elements() : IsModal() ? static_cast<int>(modal_->modes.omega.size()) : 0;
+  }
+  int Elements() const override {
+    return beam_ != nullptr ? beam_->ElementCount() : params_.boom.elements;
+  }
+  // The load's 3, plus 3 rotations per sde on the full form or the m modal coordinates.
+  int Dof() const override { return 3 + static_cast<int>(phi0_.size()); }
   int StateSize() const override { return 2 * Dof(); }
   std::string StateName(int i) const override;
   const ChannelTable& Drives() const override { return DriveChannels(); }
@@ -69,8 +77,8 @@ class TelescopicModel final : public CraneModel {
   const ChannelTable& Energies() const override { return EnergyChannels(); }
   double StartTime() const override { return 0.0; }
   const Eigen::VectorXd& InitialState() const override { return x0_; }
-  // rad/s: the rope's bounce; on the full form the largest of it and the linearised chain's
-  // highest natural frequency (foot clamped).
+  // rad/s: the rope's bounce; on the full (modal) form the largest of it and the linearised
+  // chain's highest natural frequency (of the modes kept), foot clamped.
   double HighestFrequency() const override { return highest_frequency_; }
   double DefaultStep() const override { return params_.integration.dt; }
   double DefaultOutputStep() const override { return params_.integration.output_dt; }
@@ -87,9 +95,13 @@ class TelescopicModel final : public CraneModel {
   // the full form.
   const Eigen::Vector3d& TipAtRest() const { return tip_at_rest_; }
 
-  // The full form's boom (null on the rigid form): the spatial RFE beam, its chain, and the
-  // static deflection phi (3n, rad) at t = 0 with its Newton iterations.
-  bool IsFull() const { return chain_ != nullptr; }
+  // The full form's boom (null on the rigid form; the modal form has the beam and the chain its
+  // constants came from): the spatial RFE beam, its chain, and the static deflection phi (3n,
+  // rad; on the modal form p, m) at t = 0 with its Newton iterations (0 on the modal form: a
+  // linear solve).
+  bool IsFull() const { return chain_ != nullptr && modal_ == nullptr; }
+  bool IsModal() const { return modal_ != nullptr; }
+  const modal::SlewingModalBasis* Modal() const { return modal_.get(); }
   const rfe::SpatialRfeModel* Beam() const { return beam_.get(); }
   const rfe::SpatialChain* Chain() const { return chain_.get(); }
   const Eigen::VectorXd& StaticDeflection() const { return phi0_; }
@@ -99,7 +111,8 @@ class TelescopicModel final : public CraneModel {
   double EquilibriumEnergy() const { return equilibrium_energy_; }
 
  private:
-  void BuildFullBoom();  // the full form: beam, chain, static deflection, tip at rest
+  void BuildFullBoom();   // the full form: beam, chain, static deflection, tip at rest
+  void BuildModalBoom();  // the modal form: beam, chain, modes, constants, static p, tip at rest
 
   TelescopicParams params_;
   ModelOptions options_;
@@ -109,6 +122,7 @@ class TelescopicModel final : public CraneModel {
   Eigen::Vector3d tip_at_rest_ = Eigen::Vector3d::Zero();
   std::shared_ptr<const rfe::SpatialRfeModel> beam_;
   std::shared_ptr<const rfe::SpatialChain> chain_;
+  std::shared_ptr<const modal::SlewingModalBasis> modal_;
   Eigen::VectorXd phi0_;
   int static_iterations_ = 0;
   Eigen::VectorXd x0_;

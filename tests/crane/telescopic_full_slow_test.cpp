@@ -142,8 +142,10 @@ TEST(TelescopicFull, WholeCraneEnergyIsConservedOrDissipatedWithoutASlew) {
 
 // One 27 s run of the naive trapezoid on the default full form (n = 30, 186 states): its wall
 // time is a number for docs/telescopic-crane.md, not an assertion; the run must succeed and stay
-// near the rigid form's sway (the boom's elasticity changes it by a few per cent, measured).
-TEST(TelescopicFull, DefaultFullFormRunsTheNaiveTrapezoid) {
+// near the rigid form's sway (the boom's elasticity changes it by a few per cent, measured), and
+// the reduced model with m = 3 spatial modes must give the full form's residual sway within 2 %
+// (issue 12's acceptance; the modal form is linear in the modes, the chain exact).
+TEST(TelescopicFull, DefaultFullFormRunsTheNaiveTrapezoidAndModalThreeAgrees) {
   const TelescopicCrane crane{TelescopicParams{}};
   const std::vector<optim::DriveFunction> drives = NaiveDrives(crane);
   const auto rigid = crane.Build(FormOptions(BoomForm::kRigid));
@@ -158,6 +160,16 @@ TEST(TelescopicFull, DefaultFullFormRunsTheNaiveTrapezoid) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(f.ok) << f.integration.message;
   EXPECT_EQ(f.integrator, "cvode_bdf");
+  ModelOptions modal;
+  modal.form = BoomForm::kModal;
+  modal.modes = 3;
+  const SimulationResult m =
+      Simulator(*crane.Build(modal), crane.DefaultCriteria("")).Run(drives, {});
+  ASSERT_TRUE(m.ok) << m.integration.message;
+  EXPECT_NEAR(m.objective / f.objective, 1.0, 0.02)
+      << "modal-3 " << m.objective << " m, full " << f.objective << " m";
+  std::cout << "[ measured ] modal-3 Omega " << m.objective
+            << " m: " << (m.objective - f.objective) / f.objective << " of the full form's\n";
   EXPECT_TRUE(std::isfinite(f.objective));
   EXPECT_NEAR(f.objective, r.objective, 0.1 * r.objective);
   const int lateral = *t.channels().Find("tip_lateral_deflection");

@@ -47,7 +47,7 @@ TEST(TelescopicFull, ChainOfTheDefaultBoomLinearisesToTheSpatialBeamMatrices) {
   EXPECT_LT(RelativeDifference(h, beam.MassMatrix()), kRoundOff);
 }
 
-TEST(TelescopicFull, BuildsTheFullFormAndRejectsTheModalOne) {
+TEST(TelescopicFull, BuildsTheFullForm) {
   const TelescopicCrane crane{TelescopicParams{}};
   EXPECT_TRUE(crane.HasForm(BoomForm::kFull));
   const auto model = crane.Build(FormOptions(BoomForm::kFull));
@@ -69,7 +69,6 @@ TEST(TelescopicFull, BuildsTheFullFormAndRejectsTheModalOne) {
   ModelOptions elements = FormOptions(BoomForm::kFull);
   elements.elements = 12;
   EXPECT_EQ(crane.Build(elements)->Dof(), 39);
-  EXPECT_THROW(crane.Build(FormOptions(BoomForm::kModal)), std::invalid_argument);
 }
 
 // A uniform single-section boom at theta = 40 degrees, clamped, under its weight and the hanging

@@ -98,14 +98,11 @@ TEST(TelescopicCrane, StartsAtRestBelowTheTip) {
   EXPECT_NEAR(xdot.tail<3>().norm(), 0.0, 1e-12);
 }
 
-TEST(TelescopicCrane, RejectsTheFormNotBuiltYet) {
+TEST(TelescopicCrane, HasTheRigidModalAndFullForms) {
   const TelescopicCrane crane{TelescopicParams{}};
-  ModelOptions modal;
-  modal.form = BoomForm::kModal;
-  EXPECT_THROW(crane.Build(modal), std::invalid_argument);
-  EXPECT_FALSE(crane.HasForm(BoomForm::kModal));
   EXPECT_TRUE(crane.HasForm(BoomForm::kRigid));
-  EXPECT_TRUE(crane.HasForm(BoomForm::kFull));  // tests/crane/telescopic_full_test.cpp
+  EXPECT_TRUE(crane.HasForm(BoomForm::kModal));  // tests/crane/telescopic_modal_test.cpp
+  EXPECT_TRUE(crane.HasForm(BoomForm::kFull));   // tests/crane/telescopic_full_test.cpp
 }
 
 // A slow, small slew on a stiff rope: the linear pendulum. Lengths: l = l_u + the static stretch.

@@ -1,5 +1,6 @@
 // The telescopic crane through the command line (docs/telescopic-crane.md): its spatial modes by
 // plane against an independent beam model, its forms, and a simulation's summary.
+#include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -41,16 +42,19 @@ TEST(TelescopicCli, ModesListsEveryPlaneAgainstIndependentBeamModels) {
   }
 }
 
-TEST(TelescopicCli, SimulateRunsOnTheRigidBoomAndNamesTheFormsNotBuilt) {
-  const auto r = RunRfekit("simulate '" + kExample + "' --quiet --out '" +
-                           std::string(::testing::TempDir()) + "telescopic_simulate'");
+TEST(TelescopicCli, SimulateRunsOnTheModalFormByDefaultAndChecksTheModes) {
+  const std::string out = std::string(::testing::TempDir()) + "telescopic_simulate";
+  const auto r = RunRfekit("simulate '" + kExample + "' --quiet --out '" + out + "'");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  const auto modal =
-      RunRfekit("simulate '" + kExample + "' --boom modal --modes 3 --quiet --out '" +
-                std::string(::testing::TempDir()) + "telescopic_modal'");
-  EXPECT_EQ(modal.exit_code, 2) << modal.output;
-  EXPECT_THAT(modal.output,
-              HasSubstr("--boom modal (--modes 3): its other forms are not built yet"));
+  std::ifstream in(out + "/summary.json");
+  ASSERT_TRUE(in) << out;
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary.dump().find("modal-3") != std::string::npos, true) << summary.dump(1);
+  // Three rotations per sde: 30 sdes carry 90 modes at most.
+  const auto many = RunRfekit("simulate '" + kExample + "' --modes 91 --quiet --out '" +
+                              std::string(::testing::TempDir()) + "telescopic_modal'");
+  EXPECT_EQ(many.exit_code, 2) << many.output;
+  EXPECT_THAT(many.output, HasSubstr("at most 3 n = 90"));
 }
 
 }  // namespace

@@ -221,8 +221,7 @@ crane::ModelOptions ParseForm(const ParsedCommandLine& parsed, const crane::Cran
   crane::ModelOptions o;
   std::string boom = parsed.Text("boom");
   const int modes = parsed.vm_["modes"].as<int>();
-  // A kind without the modal form (the telescopic crane, for now) runs on its first form when
-  // the user names none.
+  // A kind without the modal form runs on its first form when the user names none.
   if (!parsed.Given("boom") && !parsed.Given("modes") && !crane.HasForm(crane::BoomForm::kModal)) {
     boom = crane::ToString(crane.Forms().front());
   }

@@ -165,10 +165,14 @@ int RunOptimizeCommand(const std::vector<std::string>& args) {
     }
     std::printf(")\n");
     if (m.verification_skipped.empty()) {
-      std::printf("replay on %s: %s %s, relative difference %.3f %%, constraints %s\n",
-                  m.verification.model.c_str(), name.c_str(),
-                  value(m.verification.result.objective).c_str(), 100.0 * m.relative_difference,
-                  m.verification.result.feasible ? "satisfied" : "VIOLATED");
+      std::printf("replay on %s: %s %s, relative difference %.3f %%", m.verification.model.c_str(),
+                  name.c_str(), value(m.verification.result.objective).c_str(),
+                  100.0 * m.relative_difference);
+      if (m.agreement_scale > std::abs(m.optimal.result.objective)) {
+        // An optimum near zero: the check judges the difference against the reduction made.
+        std::printf(" (%.3f %% of the reduction from the initial drive)", 100.0 * m.agreement);
+      }
+      std::printf(", constraints %s\n", m.verification.result.feasible ? "satisfied" : "VIOLATED");
     } else {
       std::printf("no replay on the full model: %s\n", m.verification_skipped.c_str());
     }

@@ -464,6 +464,7 @@ py::dict Optimize(const Model& model, const std::string& variant, const std::str
                            ? py::none()
                            : py::object(RunDict(summary.rigid_optimal, summary.drive_channels));
   d["relative_difference"] = m.relative_difference;
+  d["agreement"] = m.agreement;
   d["evaluations"] = m.optimisation.total_evaluations;
   d["drive_csv"] = io::DriveCsvOf(m.parameterisation, m.optimal.decision, crane.Kind(), summary.variant);
   d["wall_seconds"] = summary.wall_seconds;

@@ -111,14 +111,19 @@ std::vector<FailedCheck> CheckCase(const CaseResult& r, double verify_tolerance)
                             Join(violated, "; "),
                         cause});
     }
-    if (!(r.relative_difference <= verify_tolerance)) {
+    if (!(r.agreement <= verify_tolerance)) {
+      const bool by_reduction =
+          r.agreement_scale > std::abs(r.optimal.result.objective);  // an optimum near zero
       failed.push_back(
           {"verification_agreement",
            name + " on " + r.verification.model + " is " +
                crane::FormatNumber(r.verification.result.objective, 7) + " against " +
                crane::FormatNumber(r.optimal.result.objective, 7) + " on " + r.optimal.model +
-               ": relative difference " + Number(100.0 * r.relative_difference) +
-               " %, above the tolerance " + Number(100.0 * verify_tolerance) + " %",
+               ": difference " + Number(100.0 * r.agreement) + " % of " +
+               (by_reduction ? "the reduction from the initial drive (" +
+                                   crane::FormatNumber(r.agreement_scale, 7) + ")"
+                             : "the reduced model's value") +
+               ", above the tolerance " + Number(100.0 * verify_tolerance) + " %",
            r.optimal.model == "rigid"
                ? "the rigid boom leaves out the elasticity that matters for this drive: optimise "
                  "on a modal form (--boom modal --modes m) where the crane kind has one, or "

@@ -6,8 +6,13 @@
 //
 //   optimum_feasible         the optimum satisfies every constraint on the reduced model
 //   verification_feasible    replayed on the full RFE model it still satisfies every constraint
-//   verification_agreement   the full model's objective lies within the tolerance of the reduced
-//                            model's (relative difference, default 5 %)
+//   verification_agreement   the full model's objective lies within the tolerance (default 5 %)
+//                            of the reduced model's: |full - reduced| / scale, the scale the
+//                            larger of |reduced| and the reduction |initial - reduced| the
+//                            optimisation made (so that an optimum driven to near zero, a
+//                            residual sway of a millimetre after metres, is judged by how well
+//                            the full model confirms the reduction, not by the ratio of two
+//                            millimetres; CaseResult::agreement)
 //
 // A failed check says by how much, and its likely cause where one can be read off the result:
 // the drive nodes that sit at their bounds (the optimum is limited by a drive's range), the

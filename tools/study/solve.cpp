@@ -230,6 +230,7 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
   r.optimise_seconds = SecondsSince(optimise_start);
 
   r.relative_difference = std::numeric_limits<double>::quiet_NaN();
+  r.agreement = r.agreement_scale = std::numeric_limits<double>::quiet_NaN();
   if (!options.verify) {
     r.verification_skipped =
         definition.HasForm(crane::BoomForm::kFull)
@@ -254,9 +255,13 @@ CaseResult RunCase(const Study& study, const StudyOptions& requested, bool recor
     r.verify_seconds = SecondsSince(verify_start);
     if (stopped(r.verification)) return r;
     if (r.verification.result.ok && r.optimal.result.ok) {
-      r.relative_difference =
-          std::abs(r.verification.result.objective - r.optimal.result.objective) /
-          r.optimal.result.objective;
+      const double difference =
+          std::abs(r.verification.result.objective - r.optimal.result.objective);
+      r.relative_difference = difference / r.optimal.result.objective;
+      r.agreement_scale =
+          std::max(std::abs(r.optimal.result.objective),
+                   std::abs(r.initial.result.objective - r.optimal.result.objective));
+      r.agreement = difference / r.agreement_scale;
     }
     if (!r.verification.result.ok) {
       r.message = "the replay on the full model failed: " +

@@ -104,6 +104,10 @@ struct CaseResult {
   int reduced_dof = 0, full_dof = 0, full_elements = 0;
   std::vector<double> reduced_frequencies_hz;  // the retained clamped boom modes
   double relative_difference = 0.0;  // |objective full - reduced| / reduced (NaN when not run)
+  // The check verification_agreement (tools/study/checks.h): |objective full - reduced| /
+  // agreement_scale, the scale the larger of |reduced| and the reduction the optimisation made,
+  // |initial - reduced| (both on the reduced model); NaN when not run.
+  double agreement = 0.0, agreement_scale = 0.0;
   double optimise_seconds = 0.0, verify_seconds = 0.0, wall_seconds = 0.0;
 };
 

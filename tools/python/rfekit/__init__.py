@@ -175,6 +175,7 @@ class OptimizeResult(_Repr):
     constraints: Dict[str, Dict[str, Any]]
     verification: Optional[Run]
     relative_difference: float
+    agreement: float
     decision: np.ndarray
     variable_names: List[str]
     drives: Dict[str, DriveFunction]
@@ -262,6 +263,7 @@ def optimize(model: Optional[Model] = None, *, method: str = "", starts: int = 1
         constraints=optimal.constraints,
         verification=_run(d["verification"]),
         relative_difference=d["relative_difference"],
+        agreement=d["agreement"],
         decision=d["decision"],
         variable_names=list(d["variable_names"]),
         drives=optimal.drives,
