@@ -6,6 +6,8 @@
 // tools/study/checks.h). An optimum on the rigid boom (a few micrometres of sway) is 0.059 m on
 // the elastic boom: the check at a tolerance of 1 % must catch that.
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <string>
 
@@ -75,6 +77,42 @@ TEST(TelescopicStudy, TheAgreementCheckCatchesTheRigidOptimumOnTheElasticBoom) {
   std::cout << "[ measured ] rigid optimum " << m.optimal.result.objective
             << " m, replayed on the full form " << m.verification.result.objective
             << " m (agreement " << m.agreement << "): " << summary.failed_checks[0].message << "\n";
+}
+
+// The optional lateral tip-deflection limit of examples/telescopic.toml, switched on: the
+// default optimum swings the tip 6.4 cm sideways (measured); with |tip lateral| <= 6 cm (and the
+// 2 mm margin) the optimum on m = 3 must keep to it, feasible. The limit costs residual sway (the
+// boom's sideways swing follows psi'', which the sway's cancellation needs): the optimum must
+// still cut it to half the naive trapezoid's; measured below.
+TEST(TelescopicStudy, LateralTipDeflectionLimitHolds) {
+  std::ifstream in(std::string(RFEKIT_SOURCE_DIR) + "/examples/telescopic.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"[[constraint]]", "name =", "functional =", "channel =", "window =",
+                          "max =", "margin ="}) {
+    const size_t at = text.find(std::string("# ") + key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, 2);  // uncomment
+  }
+  const io::LoadedModel file = io::LoadModelFromString(text, "telescopic-with-limit");
+  study::StudyOptions options;
+  options.threads = 2;
+  options.verify = false;
+  options.optimise_rigid_too = false;
+  study::StudySummary summary;
+  study::Solve(options, study::Study{file.crane.get(), std::nullopt}, &summary);
+  ASSERT_TRUE(summary.ok) << summary.message;
+  const study::CaseResult& m = summary.main;
+  double lateral = std::nan("");
+  for (const crane::ConstraintValue& c : m.optimal.result.constraints) {
+    if (c.name == "tip_lateral") lateral = c.value;
+  }
+  ASSERT_FALSE(std::isnan(lateral)) << "no constraint tip_lateral";
+  EXPECT_TRUE(m.optimal.result.feasible);
+  EXPECT_LE(lateral, 0.06);
+  EXPECT_LE(m.optimal.result.objective, 0.5 * m.initial.result.objective);
+  std::cout << "[ measured ] with |tip lateral| <= 6 cm (margin 2 mm): Omega " << m.optimal.result.objective
+            << " m, max |tip lateral| " << lateral << " m, "
+            << m.optimisation.total_evaluations << " evaluations\n";
 }
 
 }  // namespace
