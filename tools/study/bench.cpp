@@ -135,7 +135,12 @@ BenchResult RunBench(const crane::CraneDefinition& crane, const BenchOptions& op
   const auto start = Clock::now();
   BenchResult result;
   result.variant = crane.ResolveVariant(options.variant);
-  const int n = crane.Boom() != nullptr ? crane.Boom()->elements : 0;
+  // The model's division: its planar boom's, or (a kind without one, the telescopic crane) the
+  // full form's own.
+  int n = crane.Boom() != nullptr ? crane.Boom()->elements : 0;
+  if (n == 0 && crane.HasForm(crane::BoomForm::kFull)) {
+    n = crane.Build(FormOptions(crane::BoomForm::kFull, 0, result.variant))->Elements();
+  }
   struct Case {
     const char* name;
     crane::BoomForm form;
