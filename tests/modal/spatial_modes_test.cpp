@@ -6,13 +6,17 @@
 #include "modal/spatial_modes.h"
 
 #include <algorithm>
-#include <iostream>
 #include <cmath>
+#include <iostream>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "rfe/integrator.h"
+#include "rfe/rk4_integrator.h"
 #include "rfe/spatial_chain.h"
 #include "rfe/spatial_rfe_model.h"
 
@@ -253,6 +257,79 @@ TEST(SlewingModalBasis, SpinningCantileverStiffensAsSouthwellAgainstAHermiteBeam
     // The straight boom is the spinning equilibrium: no centrifugal load on the bending modes.
     EXPECT_LT(b.centrifugal_load.cwiseAbs().maxCoeff(), 1e-9 * mu * L * L * L);
   }
+}
+
+// The nonlinear chain itself, spinning steadily at Omega about the vertical through its foot
+// (a turntable: body 0 turned by Omega t), started in its lowest in-plane (lag) mode at a small
+// amplitude: its joint angles are the turning frame's coordinates, and the projection of q(t) on
+// the mode must oscillate at the reduced model's spinning frequency. The chain is integrated here
+// by RK4 at 0.1 ms (its highest mode ~2e3 rad/s) over six periods; the frequency from the times
+// of the upward zero crossings (interpolated linearly: error ~(h omega)^2 ~ 1e-6). Tolerance 1e-4
+// (measured 7e-6): the amplitude's nonlinearity (1e-4 rad) and the other modes the start does not
+// leave exactly at rest (the Coriolis coupling) stay below it; the non-spinning frequency is 12 %
+// lower.
+class SpinningChain final : public rfe::OdeSystem {
+ public:
+  SpinningChain(const rfe::SpatialChain& chain, const Eigen::Matrix3d& mount, double omega)
+      : chain_(chain), ws_(chain), mount_(mount), omega_(omega), qdd_(chain.Dofs()) {}
+  int StateSize() const override { return 2 * chain_.Dofs(); }
+  bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
+    const int n = chain_.Dofs();
+    rfe::SpatialChainBase base;
+    base.rotation = Eigen::AngleAxisd(omega_ * t, Vector3d::UnitZ()).toRotationMatrix() * mount_;
+    base.angular_velocity = omega_ * Vector3d::UnitZ();
+    rfe::SpatialChainForwardDynamics(chain_, ws_, base, x.head(n), x.tail(n), Vector3d::Zero(),
+                                     {}, VectorXd(), qdd_);
+    xdot.head(n) = x.tail(n);
+    xdot.tail(n) = qdd_;
+    return true;
+  }
+
+ private:
+  const rfe::SpatialChain& chain_;
+  rfe::SpatialChainWorkspace ws_;
+  Eigen::Matrix3d mount_;
+  double omega_;
+  VectorXd qdd_;
+};
+
+TEST(SlewingModalBasis, SpinningFrequencyIsTheNonlinearChainsOwn) {
+  const double L = 10.0, ei = 1e7, mu = 50.0, spin = 15.0;
+  const rfe::SpatialRfeModel beam = rfe::SpatialRfeModel::Build(Uniform(10, L, ei, 0.64 * ei, mu));
+  const rfe::SpatialChain chain = rfe::SpatialChainOf(beam);
+  const SpatialModeSet modes = SpatialModalAnalysis(beam, 30);
+  const SlewingModalBasis b =
+      ComputeSlewingModalBasis(chain, modes, Horizontal(), Vector3d::Zero(), Vector3d::Zero());
+  const double expected = SpinningFrequencies(b, spin)[0];
+  ASSERT_EQ(modes.plane[0], SpatialAxis::kLateral);
+  const VectorXd shape = modes.shapes.col(0);
+  VectorXd m_shape(shape.size());
+  beam.ApplyMass(shape, m_shape);  // the projection p_1 = Phi_1^T M q
+  SpinningChain system(chain, Horizontal(), spin);
+  VectorXd x = VectorXd::Zero(2 * chain.Dofs());
+  x.head(chain.Dofs()) = (1e-4 / shape.cwiseAbs().maxCoeff()) * shape;
+  const double h = 1e-4;
+  rfe::Rk4Options o;
+  o.step = h;
+  rfe::Rk4Integrator rk4(o);
+  // Upward zero crossings of p_1(t), by stepping the integrator one step at a time.
+  std::vector<double> crossings;
+  double t = 0.0, previous = m_shape.dot(x.head(chain.Dofs()));
+  while (crossings.size() < 7 && t < 10.0) {
+    ASSERT_EQ(rk4.Integrate(system, t, t + h, x).termination,
+              rfe::IntegrationTermination::kSuccess);
+    t += h;
+    const double p = m_shape.dot(x.head(chain.Dofs()));
+    if (previous < 0.0 && p >= 0.0) crossings.push_back(t - h * p / (p - previous));
+    previous = p;
+  }
+  ASSERT_EQ(crossings.size(), 7u);
+  const double measured = 2.0 * std::numbers::pi * 6.0 / (crossings.back() - crossings.front());
+  std::cout << "[ measured ] the chain spinning at " << spin << " rad/s: lag " << measured
+            << " rad/s, the reduced model's " << expected << " (at rest " << modes.omega[0]
+            << ")\n";
+  EXPECT_NEAR(measured / expected, 1.0, 1e-4);
+  EXPECT_GT(expected / modes.omega[0], 1.1);
 }
 
 }  // namespace
