@@ -615,4 +615,89 @@ SpatialChainLinearisation LinearizeSpatialChain(const SpatialChain& chain) {
   return lin;
 }
 
+SpatialChainArmatureFactor::SpatialChainArmatureFactor(const SpatialChain& chain)
+    : bodies(chain.BodyCount()),
+      ws(chain),
+      inertia_a(bodies, Matrix6d::Zero()),
+      w(bodies, Eigen::Matrix3d::Zero()),
+      bias(bodies, Vector6d::Zero()),
+      moment(bodies, Eigen::Vector3d::Zero()) {}
+
+bool SpatialChainArmatureFactorize(const SpatialChain& chain,
+                                   const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   const Eigen::Ref<const Eigen::VectorXd>& armature,
+                                   SpatialChainArmatureFactor& f) {
+  const int nb = f.bodies;
+  CheckSize("q", q.size(), chain.Dofs());
+  CheckSize("armature", armature.size(), chain.Dofs());
+  const std::vector<SpatialChainBody>& bodies = chain.Bodies();
+  for (int i = 1; i < nb; ++i) {
+    JointTerms(q, Eigen::Vector3d::Zero(), i, f.ws);
+    f.inertia_a[i] = BodyInertia(bodies[i]);
+  }
+  // Tip to foot. The general step would pass IA - U D^-1 U^T with U = IA [S; 0] and
+  // D = S^T A S + diag(a). With N = S^-T diag(a) S^-1 (the armature in body axes),
+  // S D^-1 S^T = (A + N)^-1 = W, so the rotational block A - A W A = A W N, the mixed one
+  // B - A W B = N W B and the linear one C - B^T W B: no difference of nearly equal terms when the
+  // armature is small (where the general form leaves round-off in rows that should be ~N).
+  for (int i = nb - 1; i >= 1; --i) {
+    const Matrix6d& ia = f.inertia_a[i];
+    const Eigen::Matrix3d& s_inv = f.ws.subspace_inv[i];
+    const Eigen::Vector3d a = armature.segment<3>(3 * (i - 1));
+    const Eigen::Matrix3d n_mat = s_inv.transpose() * a.asDiagonal() * s_inv;
+    const Eigen::LLT<Eigen::Matrix3d> llt(ia.topLeftCorner<3, 3>() + n_mat);
+    if (llt.info() != Eigen::Success || !std::isfinite(n_mat.sum())) return false;
+    f.w[i] = llt.solve(Eigen::Matrix3d::Identity());
+    if (i == 1) continue;  // body 0 is held: nothing to pass on
+    const Eigen::Matrix3d& w = f.w[i];
+    const Eigen::Matrix3d b = ia.topRightCorner<3, 3>();
+    const Eigen::Matrix3d wn = w * n_mat;
+    Matrix6d reduced;
+    Eigen::Matrix3d rot = ia.topLeftCorner<3, 3>() * wn;
+    reduced.topLeftCorner<3, 3>() = 0.5 * (rot + rot.transpose());
+    reduced.topRightCorner<3, 3>() = wn.transpose() * b;  // N W B
+    reduced.bottomLeftCorner<3, 3>() = reduced.topRightCorner<3, 3>().transpose();
+    Eigen::Matrix3d lin = ia.bottomRightCorner<3, 3>() - b.transpose() * w * b;
+    reduced.bottomRightCorner<3, 3>() = 0.5 * (lin + lin.transpose());
+    const Matrix6d x = MotionTransform(f.ws.rel_rotation[i], bodies[i - 1].length);
+    f.inertia_a[i - 1].noalias() += x.transpose() * reduced * x;
+  }
+  return true;
+}
+
+void SpatialChainArmatureSolve(const SpatialChain& chain, SpatialChainArmatureFactor& f,
+                               const Eigen::Ref<const Eigen::VectorXd>& r,
+                               Eigen::Ref<Eigen::VectorXd> y) {
+  const int nb = f.bodies;
+  CheckSize("r", r.size(), chain.Dofs());
+  CheckSize("y", y.size(), chain.Dofs());
+  const std::vector<SpatialChainBody>& bodies = chain.Bodies();
+  for (int i = 0; i < nb; ++i) f.bias[i].setZero();
+  // Tip to foot: the joint moment less the bias, m_k = S^-T r_k - p_rot; with U D^-1 u =
+  // [A W m; B^T W m] the parent receives X^T (p + [A W m; B^T W m]) (no velocity terms).
+  for (int i = nb - 1; i >= 1; --i) {
+    const Eigen::Vector3d m =
+        f.ws.subspace_inv[i].transpose() * r.segment<3>(3 * (i - 1)) - f.bias[i].head<3>();
+    f.moment[i] = m;
+    if (i == 1) continue;
+    const Eigen::Vector3d wm = f.w[i] * m;
+    Vector6d pa = f.bias[i];
+    pa.head<3>() += f.inertia_a[i].topLeftCorner<3, 3>() * wm;
+    pa.tail<3>() += f.inertia_a[i].topRightCorner<3, 3>().transpose() * wm;
+    f.bias[i - 1] += ApplyForceTransposed(f.ws.rel_rotation[i], bodies[i - 1].length, pa);
+  }
+  // Foot to tip, body 0 at rest: a' = X a_parent, y_k = S^-1 W (m - A a'_rot - B a'_lin) and
+  // a_k = a' + [S y_k; 0]. Read every r_k before y overwrites it (tip to foot above).
+  Vector6d ap = Vector6d::Zero();
+  for (int i = 1; i < nb; ++i) {
+    Vector6d ai = ApplyMotion(f.ws.rel_rotation[i], bodies[i - 1].length, ap);
+    const Matrix6d& ia = f.inertia_a[i];
+    const Eigen::Vector3d turn = f.w[i] * (f.moment[i] - ia.topLeftCorner<3, 3>() * ai.head<3>() -
+                                           ia.topRightCorner<3, 3>() * ai.tail<3>());
+    y.segment<3>(3 * (i - 1)) = f.ws.subspace_inv[i] * turn;
+    ai.head<3>() += turn;
+    ap = ai;
+  }
+}
+
 }  // namespace rfekit::rfe

@@ -227,4 +227,38 @@ struct SpatialChainLinearisation {
 };
 SpatialChainLinearisation LinearizeSpatialChain(const SpatialChain& chain);
 
+// The articulated-body factorisation of H(q) + diag(armature) (3n square, kg m^2): the joint-space
+// mass matrix of SpatialChainMassMatrix with an "armature" a added to every angle, the matrix of
+// an implicit integrator's reduced Newton system (H + gamma D + gamma^2 K) y = r with
+// a = gamma d + gamma^2 c per angle (docs/rfe-model.md sec. 16). The spherical joint's step with
+// the armature mapped into body axes, N = S^-T diag(a_k) S^-1, and W = (A + N)^-1 passes the
+// parent [[A W N, N W B], [B^T W N, C - B^T W B]] (A, B, C the blocks of the articulated inertia
+// about the joint), a form without the cancellation of IA - U D^-1 U^T when a is small. O(n); body
+// 0 is held (the prescribed foot). SpatialChainArmatureFactorize runs the inertia pass once per
+// (q, a), SpatialChainArmatureSolve the bias and acceleration passes per right-hand side. Sized
+// once from the chain; nothing allocates afterwards.
+struct SpatialChainArmatureFactor {
+  explicit SpatialChainArmatureFactor(const SpatialChain& chain);
+  int bodies = 0;                       // n + 1
+  SpatialChainWorkspace ws;             // rel_rotation, subspace_inv of the last q
+  std::vector<Matrix6d> inertia_a;      // articulated inertias with the armature (body axes)
+  std::vector<Eigen::Matrix3d> w;       // W_k = (A_k + N_k)^-1
+  std::vector<Vector6d> bias;           // solve scratch: articulated bias forces
+  std::vector<Eigen::Vector3d> moment;  // solve scratch: S^-T r_k - p_rot
+};
+
+// Factorises H(q) + diag(armature) (q: rad, armature: kg m^2, 3n each, armature >= 0). Returns
+// false when some A + N is not positive definite (a non-physical armature or a singular joint,
+// cos phi2 = 0); allocates nothing.
+bool SpatialChainArmatureFactorize(const SpatialChain& chain,
+                                   const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   const Eigen::Ref<const Eigen::VectorXd>& armature,
+                                   SpatialChainArmatureFactor& factor);
+
+// y = (H(q) + diag(armature))^-1 r (r: N m, y: rad/s^2, 3n each) with the factor of the last
+// SpatialChainArmatureFactorize. y may alias r. Allocates nothing.
+void SpatialChainArmatureSolve(const SpatialChain& chain, SpatialChainArmatureFactor& factor,
+                               const Eigen::Ref<const Eigen::VectorXd>& r,
+                               Eigen::Ref<Eigen::VectorXd> y);
+
 }  // namespace rfekit::rfe

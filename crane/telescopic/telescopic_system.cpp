@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -232,8 +233,48 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
         foot_(model.Params().slewing.foot),
         tip0_(TipAtZero(model.Params())),
         gravity_(0.0, 0.0, -model.Params().gravity),
-        qdd_(VectorXd::Zero(model.Chain()->Dofs())) {
+        qdd_(VectorXd::Zero(model.Chain()->Dofs())),
+        newton_(*model.Chain()),
+        armature_(VectorXd::Zero(model.Chain()->Dofs())),
+        newton_rhs_(VectorXd::Zero(model.Chain()->Dofs())),
+        newton_w_(VectorXd::Zero(model.Chain()->Dofs())) {
     forces_[0].x = chain_->Length();
+  }
+
+  // The preconditioner of CVODE's Newton-Krylov iteration (docs/rfe-model.md sec. 16): the
+  // chain's stiff part, its sde springs and dampers, solved exactly in O(n) by the armature
+  // recursion at the state's angles; the load's rows kinematic (z_v = r_v, z_q = r_q + gamma
+  // z_v). The rope, the slewing foot's and the velocity terms are the low-rank and small rest
+  // that the Krylov iterations supply.
+  bool HasPreconditioner() const override { return true; }
+  bool PreconditionerSetup(double /*t*/, Eigen::Ref<const VectorXd> x, double gamma) override {
+    gamma_ = gamma;
+    const std::vector<rfe::SpatialChainJoint>& joints = chain_->Joints();
+    for (int k = 0; k < chain_->JointCount(); ++k) {
+      armature_.segment<3>(3 * k) = gamma * joints[static_cast<size_t>(k)].damping +
+                                    (gamma * gamma) * joints[static_cast<size_t>(k)].stiffness;
+    }
+    return rfe::SpatialChainArmatureFactorize(*chain_, x.head(nq_), armature_, newton_);
+  }
+  bool PreconditionerSolve(Eigen::Ref<const VectorXd> r, Eigen::Ref<VectorXd> z) override {
+    const int n3 = nq_, half = nq_ + 3;
+    const double g = gamma_;
+    // Every coordinate by its kinematic rows; the chain's then by its Newton block:
+    // (H + diag(a)) w = -gamma (D r_v + K (r_q + gamma r_v)), z_v = r_v + w, z_q = r_q + gamma z_v.
+    z.tail(half) = r.tail(half);
+    z.head(half) = r.head(half) + g * r.tail(half);
+    const std::vector<rfe::SpatialChainJoint>& joints = chain_->Joints();
+    for (int k = 0; k < chain_->JointCount(); ++k) {
+      const rfe::SpatialChainJoint& joint = joints[static_cast<size_t>(k)];
+      const auto r_q = r.segment<3>(3 * k);
+      const auto r_v = r.segment<3>(half + 3 * k);
+      newton_rhs_.segment<3>(3 * k) =
+          -g * (joint.damping.cwiseProduct(r_v) + joint.stiffness.cwiseProduct(r_q + g * r_v));
+    }
+    rfe::SpatialChainArmatureSolve(*chain_, newton_, newton_rhs_, newton_w_);
+    z.segment(half, n3) = r.segment(half, n3) + newton_w_;
+    z.head(n3) = r.head(n3) + g * z.segment(half, n3);
+    return true;
   }
 
  private:
@@ -304,6 +345,11 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
   rfe::SpatialPointForce forces_[1];  // the rope at the tip
   Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();  // R_z(psi)
   rfe::SpatialChainBase base_;
+  // The Newton block (PreconditionerSetup / Solve): the factor, gamma, the armature
+  // gamma d + gamma^2 c per angle and the solve's scratch.
+  rfe::SpatialChainArmatureFactor newton_;
+  double gamma_ = 0.0;
+  VectorXd armature_, newton_rhs_, newton_w_;
 };
 
 // The modal form: the boom's m spatial modes in the turning frame {U} (modal/spatial_modes.h),

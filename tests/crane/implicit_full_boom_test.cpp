@@ -1,21 +1,24 @@
 // The O(n) implicit integration of the full RFE boom (docs/rfe-model.md sec. 11: CVODE BDF with
 // GMRES and the boom's articulated-body Newton block as the preconditioner) against the dense
 // reference (CVODE BDF with the dense difference-quotient Jacobian and LU) on the onshore crane's
-// lift and the A-frame's lowering. Both integrate the same equations at the same tolerances;
-// they differ by how each Newton system is solved (exactly, or by GMRES to CVODE's linear
-// tolerance 0.05 of the nonlinear one), so their trajectories agree to the integration error.
+// lift, the A-frame's lowering and the telescopic crane's slew (its spatial chain, sec. 16). Both
+// integrate the same equations at the same tolerances; they differ by how each Newton system is
+// solved (exactly, or by GMRES to CVODE's linear tolerance 0.05 of the nonlinear one), so their
+// trajectories agree to the integration error.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "crane/aframe/aframe_crane.h"
 #include "crane/aframe/aframe_model.h"
 #include "crane/onshore/onshore_crane.h"
 #include "crane/onshore/onshore_model.h"
 #include "crane/simulator.h"
+#include "crane/telescopic/telescopic_crane.h"
+#include "crane/telescopic/telescopic_params.h"
 #include "crane/trajectory.h"
 #include "crane_test_util.h"
 
@@ -104,6 +107,16 @@ TEST(ImplicitFullBoom, AFrameLoweringEqualsTheDenseReference) {
   const aframe::AFrameCrane crane{aframe::AFrameParams()};
   const auto model = crane.Build(testing::Full(20));
   CheckAgainstDense(crane, *model, {"z_N", "displacement", "x_S", "rope_force", "tip_deflection"});
+}
+
+// The telescopic crane's spatial chain (docs/rfe-model.md sec. 16): three angles per sde, the
+// foot slewing, the Newton block by the spatial armature recursion. n = 10 keeps the dense
+// reference (30 angles) quick.
+TEST(ImplicitFullBoom, TelescopicSlewEqualsTheDenseReference) {
+  const telescopic::TelescopicCrane crane{telescopic::TelescopicParams()};
+  const auto model = crane.Build(testing::Full(10));
+  CheckAgainstDense(crane, *model,
+                    {"x_N", "y_N", "z_N", "sway", "rope_force", "x_T", "tip_lateral_deflection"});
 }
 
 }  // namespace

@@ -122,6 +122,7 @@ TEST(TelescopicFull, WholeCraneEnergyIsConservedOrDissipatedWithoutASlew) {
     o.rtol = 1e-8;
     o.atol = 1e-9;
     o.max_step = 1e-3;
+    o.linear_solver = rfe::CvodeLinearSolver::kKrylov;  // the chain's O(n) Newton block
     rfe::CvodeIntegrator cvode(o);
     EnergyObserver observer(system.get(), static_cast<int>(model.Outputs().size()));
     const rfe::IntegrationSummary summary = cvode.Integrate(*system, 0.0, 1.0, x, &observer);

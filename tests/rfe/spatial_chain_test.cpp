@@ -3,7 +3,8 @@
 //  (b) forward dynamics against a dense Lagrangian reference written here (mass matrix from
 //      geometric body Jacobians, velocity products from finite differences of that matrix);
 //  (c) the articulated-body algorithm against the composite-rigid-body matrix and the
-//      Newton-Euler bias (three algorithms cross-checked);
+//      Newton-Euler bias (three algorithms cross-checked), and the armature recursion of the
+//      Newton block against a dense LU of that matrix plus the armature;
 //  (d) energy conservation (undamped, RK4 drift shrinking as h^4) and the energy balance with
 //      dampers;
 //  (e) the linearisation against finite differences of the nonlinear dynamics, and the
@@ -357,6 +358,50 @@ TEST(SpatialChain, ArticulatedBodyEqualsMassMatrixAgainstNewtonEulerBias) {
       SpatialChainInverseDynamics(chain, ws, base, q, v, qdd, g, forces, tau_back);
       EXPECT_LT((tau_back - tau).norm(), kRoundOff * (tau.norm() + b.norm()))
           << "n = " << n << ": " << (tau_back - tau).norm() / (tau.norm() + b.norm());
+    }
+  }
+}
+
+// The Newton block of an implicit step, (H(q) + diag(a)) y = r, by the armature recursion against
+// a dense LU of the CRBA matrix plus the armature: armatures from zero (the plain mass matrix) over
+// the tiny ones of a small step (1e-9 of H's diagonal, where the general multi-freedom step
+// cancels) to stiff ones (1e3 of it), random bent chains n = 1, 3, 8, 25. Both are exact, so the
+// difference is round-off amplified by the condition: the tolerance is 10 eps cond(H + diag(a))
+// (the forward-error scale of a backward-stable solve; measured at most 0.42 eps cond, largest
+// relative difference 8.9e-11 at n = 25 without armature, where cond = 1.4e7).
+TEST(SpatialChain, ArmatureRecursionSolvesTheNewtonBlock) {
+  std::mt19937 rng(53);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const int n : {1, 3, 8, 25}) {
+    const SpatialChain chain = RandomChain(n, rng);
+    SpatialChainWorkspace ws(chain);
+    SpatialChainArmatureFactor factor(chain);
+    const int dofs = chain.Dofs();
+    for (const double scale : {0.0, 1e-9, 1e-3, 1.0, 1e3}) {
+      const Eigen::VectorXd q = RandomAngles(n, rng, 1.0);
+      Eigen::MatrixXd h(dofs, dofs);
+      SpatialChainMassMatrix(chain, ws, q, h);
+      Eigen::VectorXd a(dofs);
+      for (int i = 0; i < dofs; ++i) a[i] = scale * h(i, i) * u(rng);
+      if (scale > 0.0) a[dofs / 2] = 0.0;  // an angle without armature among armed ones
+      h.diagonal() += a;
+      const Eigen::VectorXd lambda =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(h).eigenvalues();
+      const double eps_cond = 2.2e-16 * lambda.maxCoeff() / lambda.minCoeff();
+      const double bound = 10.0 * eps_cond;
+      ASSERT_TRUE(SpatialChainArmatureFactorize(chain, q, a, factor));
+      for (int trial = 0; trial < 2; ++trial) {
+        const Eigen::VectorXd r = RandomAngles(n, rng, 40.0);
+        const Eigen::VectorXd want = h.partialPivLu().solve(r);
+        Eigen::VectorXd y(dofs);
+        SpatialChainArmatureSolve(chain, factor, r, y);
+        EXPECT_LT((y - want).norm(), bound * want.norm())
+            << "n = " << n << ", armature scale " << scale << ": "
+            << (y - want).norm() / want.norm() << ", eps cond = " << eps_cond;
+        Eigen::VectorXd alias = r;  // y may alias r
+        SpatialChainArmatureSolve(chain, factor, alias, alias);
+        EXPECT_EQ(alias, y);
+      }
     }
   }
 }
