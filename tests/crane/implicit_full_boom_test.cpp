@@ -5,12 +5,12 @@
 // integrate the same equations at the same tolerances; they differ by how each Newton system is
 // solved (exactly, or by GMRES to CVODE's linear tolerance 0.05 of the nonlinear one), so their
 // trajectories agree to the integration error.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "crane/aframe/aframe_crane.h"
 #include "crane/aframe/aframe_model.h"
