@@ -11,16 +11,25 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_CXX_COMPILER=clang++")
 endif()
 
+# Eigen's and Spectra's code is left out of the coverage instrumentation (coverage_ignorelist.txt:
+# the modal analysis of the loaders' checks dominated the model-file fuzzer's time).
+set(RFEKIT_FUZZ_IGNORE -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignorelist.txt)
 set(RFEKIT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g ${RFEKIT_FUZZ_IGNORE})
 set(RFEKIT_FUZZ_LIBRARY_FLAGS -fsanitize=fuzzer-no-link,address,undefined
-                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+                              -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g
+                              ${RFEKIT_FUZZ_IGNORE})
 
 # The readers' libraries, instrumented; whatever links them (the fuzzers, and the rfekit
 # executable of this build) links the sanitizer runtimes.
 foreach(library rfekit_io rfekit_crane rfekit_cli)
   target_compile_options(${library} PRIVATE ${RFEKIT_FUZZ_LIBRARY_FLAGS})
   target_link_options(${library} INTERFACE -fsanitize=address,undefined)
+  # An edited ignore list recompiles what it instruments.
+  get_target_property(sources ${library} SOURCES)
+  get_target_property(source_dir ${library} SOURCE_DIR)
+  set_property(SOURCE ${sources} DIRECTORY ${source_dir} APPEND PROPERTY OBJECT_DEPENDS
+               ${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignorelist.txt)
 endforeach()
 
 function(rfekit_add_fuzzer name)
