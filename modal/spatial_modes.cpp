@@ -87,15 +87,10 @@ VectorXd TridiagonalEigenvector(const TorsionChain& t, double lambda) {
 // circle: v = omega x r, a = alpha x r + omega x (omega x r).
 rfe::SpatialChainBase TurntableBase(const Eigen::Matrix3d& mount, const Vector3d& foot, double rate,
                                     double accel) {
-  rfe::SpatialChainBase base;
-  base.rotation = mount;
-  base.position = foot;
-  base.angular_velocity = rate * Vector3d::UnitZ();
-  base.angular_acceleration = accel * Vector3d::UnitZ();
-  base.velocity = base.angular_velocity.cross(foot);
-  base.acceleration =
-      base.angular_acceleration.cross(foot) + base.angular_velocity.cross(base.velocity);
-  return base;
+  rfe::SpatialTurntable turntable;
+  turntable.mount = mount;
+  turntable.foot = foot;
+  return turntable.BaseAt(0.0, rate, accel);
 }
 
 // Mass-normalises a chain-coordinate shape and fixes its sign (the sum of its rotations, the

@@ -203,6 +203,19 @@ SpatialChainBase SpatialChainBase::Slewing(const Eigen::Matrix3d& mount,
   return base;  // the foot on the axis: no velocity, no acceleration
 }
 
+SpatialChainBase SpatialTurntable::BaseAt(double psi, double psi_dot, double psi_ddot) const {
+  SpatialChainBase base;
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(psi, axis).toRotationMatrix();
+  base.rotation = turn * mount;
+  base.position = turn * foot;
+  base.angular_velocity = psi_dot * axis;
+  base.angular_acceleration = psi_ddot * axis;
+  base.velocity = base.angular_velocity.cross(base.position);
+  base.acceleration =
+      base.angular_acceleration.cross(base.position) + base.angular_velocity.cross(base.velocity);
+  return base;
+}
+
 SpatialChain::SpatialChain(std::vector<SpatialChainBody> bodies,
                            std::vector<SpatialChainJoint> joints)
     : bodies_(std::move(bodies)), joints_(std::move(joints)) {
@@ -315,11 +328,22 @@ Eigen::Vector3d SpatialChainPointVelocity(const SpatialChain& chain,
   return ws.joint_velocity[i] + ws.omega[i].cross((x - chain.BodyStart(i)) * ws.rotation[i].col(0));
 }
 
-void SpatialChainForwardDynamics(
-    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
-    const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
-    const Eigen::Vector3d& gravity, std::span<const SpatialPointForce> forces,
-    const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd) {
+namespace {
+
+// The turntable's part of a free-turntable forward dynamics (null: body 0 prescribed).
+struct FreeTurntable {
+  const SpatialTurntable* turntable;
+  double psi_dot, torque;
+};
+
+// The articulated-body algorithm; with `free` the turntable is a revolute root joint whose psi''
+// it returns (else 0).
+double ForwardDynamics(const SpatialChain& chain, SpatialChainWorkspace& ws,
+                       const SpatialChainBase& base, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Vector3d& gravity,
+                       std::span<const SpatialPointForce> forces,
+                       const Eigen::Ref<const Eigen::VectorXd>& tau,
+                       Eigen::Ref<Eigen::VectorXd> qdd, const FreeTurntable* free) {
   const int nb = ws.bodies;
   CheckSize("q", q.size(), chain.Dofs());
   CheckSize("v", v.size(), chain.Dofs());
@@ -337,6 +361,12 @@ void SpatialChainForwardDynamics(
   ws.acc[0] << rt0 * base.angular_acceleration,
       rt0 * (base.acceleration - base.angular_velocity.cross(base.velocity) - gravity);
 
+  // With a free turntable body 0 is articulated too: its rigid inertia and bias force start its
+  // articulated ones (the prescribed foot carries whatever acts on body 0).
+  if (free != nullptr) {
+    ws.inertia_a[0] = BodyInertia(bodies[0]);
+    ws.bias_force[0] = CrossForce(ws.velocity[0], ws.inertia_a[0] * ws.velocity[0]);
+  }
   // Pass 1 (foot to tip): joint terms, velocities, velocity-product accelerations, bias forces.
   for (int i = 1; i < nb; ++i) {
     const Eigen::Vector3d rate = Rate(v, i);
@@ -355,7 +385,7 @@ void SpatialChainForwardDynamics(
   // prescribed base).
   for (const SpatialPointForce& f : forces) {
     const int i = chain.BodyIndexAt(f.x);
-    if (i == 0) continue;
+    if (i == 0 && free == nullptr) continue;
     const double s = f.x - chain.BodyStart(i);
     const Eigen::Vector3d local = ws.rotation[i].transpose() * f.force;
     Vector6d fs;
@@ -393,7 +423,7 @@ void SpatialChainForwardDynamics(
     // m = S^-T Q (the joint moment whose generalised force is Q = S^T m).
     const Eigen::Vector3d moment = ws.subspace_inv[i].transpose() * generalised;
     ws.moment_u[i] = moment - ws.bias_force[i].head<3>();  // m - p_rot
-    if (i == 1) continue;                               // body 0 is prescribed: nothing to pass on
+    if (i == 1 && free == nullptr) continue;  // body 0 is prescribed: nothing to pass on
     Eigen::Matrix3d lin = ia.bottomRightCorner<3, 3>() - ia.bottomLeftCorner<3, 3>() * k_mat;
     lin = 0.5 * (lin + lin.transpose()).eval();
     Vector6d pa;
@@ -414,6 +444,25 @@ void SpatialChainForwardDynamics(
     ws.bias_force[i - 1] += ApplyForceTransposed(r, bodies[i - 1].length, pa);
   }
 
+  // The turntable, a revolute root joint: its motion subspace in body-0 axes at the joint point
+  // is s = [R_W0^T u; R_W0^T (u x r_A)] (a turn about u through the origin moves the point r_A at
+  // u x r_A), constant in body 0's axes, so the joint adds no velocity-product acceleration (and
+  // body 0's spatial velocity is s psi'). With U = I^A_0 s and the provisional acceleration
+  // a'_0 = [0; -R_W0^T g] of ws.acc[0]:
+  //   psi'' = (M - b psi' - s . p^A_0 - U . a'_0) / (s . U + J_s),   a_0 = a'_0 + s psi''.
+  double psi_ddot = 0.0;
+  if (free != nullptr) {
+    const SpatialTurntable& t = *free->turntable;
+    Vector6d s_root;
+    s_root << rt0 * t.axis, rt0 * t.axis.cross(base.position);
+    const Vector6d u_root = ws.inertia_a[0] * s_root;
+    const double d = s_root.dot(u_root) + t.inertia;
+    psi_ddot = (free->torque - t.damping * free->psi_dot - s_root.dot(ws.bias_force[0]) -
+                u_root.dot(ws.acc[0])) /
+               d;
+    ws.acc[0] += psi_ddot * s_root;
+  }
+
   // Pass 3 (foot to tip): a' = X a_parent + c, the body's angular acceleration from its
   // rotational balance alpha = A^-1 (m - p_rot) - A^-1 B a'_lin, then q'' = S^-1 (alpha - a'_rot).
   for (int i = 1; i < nb; ++i) {
@@ -425,6 +474,44 @@ void SpatialChainForwardDynamics(
     ai.head<3>() = alpha;
     ws.acc[i] = ai;
   }
+  return psi_ddot;
+}
+
+}  // namespace
+
+void SpatialChainForwardDynamics(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialChainBase& base,
+    const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
+    const Eigen::Vector3d& gravity, std::span<const SpatialPointForce> forces,
+    const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd) {
+  ForwardDynamics(chain, ws, base, q, v, gravity, forces, tau, qdd, nullptr);
+}
+
+double SpatialChainForwardDynamicsOnTurntable(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialTurntable& turntable,
+    double psi, double psi_dot, double torque, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Vector3d& gravity,
+    std::span<const SpatialPointForce> forces, const Eigen::Ref<const Eigen::VectorXd>& tau,
+    Eigen::Ref<Eigen::VectorXd> qdd) {
+  // The base at psi'' = 0: body 0's velocity is exact, its acceleration the provisional one.
+  const SpatialChainBase base = turntable.BaseAt(psi, psi_dot, 0.0);
+  const FreeTurntable free{&turntable, psi_dot, torque};
+  return ForwardDynamics(chain, ws, base, q, v, gravity, forces, tau, qdd, &free);
+}
+
+Eigen::Vector3d SpatialChainAngularMomentum(const SpatialChain& chain, SpatialChainWorkspace& ws,
+                                            const SpatialChainBase& base,
+                                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                                            const Eigen::Ref<const Eigen::VectorXd>& v) {
+  Kinematics(chain, base, q, &v, ws);
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  for (int i = 0; i < ws.bodies; ++i) {
+    const SpatialChainBody& b = chain.Bodies()[i];
+    const Eigen::Matrix3d& r = ws.rotation[i];
+    h += b.mass * ws.centroid[i].cross(ws.centroid_velocity[i]) +
+         r * b.inertia.asDiagonal() * (r.transpose() * ws.omega[i]);
+  }
+  return h;
 }
 
 void SpatialChainInverseDynamics(

@@ -67,6 +67,25 @@ struct SpatialChainBase {
                                   const Eigen::Vector3d& position = Eigen::Vector3d::Zero());
 };
 
+// A slewing turntable carrying body 0 (the foot piece): it turns by psi about the world unit
+// vector `axis` through the world origin, body 0 mounted on it with rotation `mount` (R_W0 at
+// psi = 0) and its proximal point at `foot` (world, at psi = 0; off the axis it moves on a
+// circle). Prescribed (BaseAt) or free (SpatialChainForwardDynamicsOnTurntable: psi'' from the
+// slewing torque, the turntable's own inertia and damping, and the chain's reaction).
+struct SpatialTurntable {
+  Eigen::Matrix3d mount = Eigen::Matrix3d::Identity();  // -, R_W0 at psi = 0
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();      // -, unit, world
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();       // m, body 0's joint point at psi = 0
+  double inertia = 0.0;  // kg m^2, the turntable's own moment of inertia about the axis (the
+                         // chain's bodies, body 0 included, not in it), >= 0
+  double damping = 0.0;  // N m s/rad, viscous torque -damping psi' on the turntable, >= 0
+
+  // The prescribed foot motion at (psi, psi', psi''): R_W0 = Rot(axis, psi) mount, the foot
+  // point r = Rot(axis, psi) foot, omega = psi' axis, alpha = psi'' axis, r' = omega x r,
+  // r'' = alpha x r + omega x (omega x r).
+  SpatialChainBase BaseAt(double psi, double psi_dot, double psi_ddot) const;
+};
+
 // The constant chain: bodies 0..n and joints 1..n, validated once and never mutated.
 class SpatialChain {
  public:
@@ -172,6 +191,26 @@ void SpatialChainForwardDynamics(
     const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
     const Eigen::Vector3d& gravity, std::span<const SpatialPointForce> forces,
     const Eigen::Ref<const Eigen::VectorXd>& tau, Eigen::Ref<Eigen::VectorXd> qdd);
+
+// The chain on a free turntable (docs/rfe-model.md sec. 17): psi is a coordinate, driven by the
+// slewing torque `torque` (N m, about the axis) against the turntable's inertia and damping and
+// the chain's reaction. One articulated-body pass with the turntable as a revolute root joint:
+// q'' (rad/s^2, 3n) into qdd, psi'' (rad/s^2) returned. Forces on body 0 act (it moves with
+// psi). Arguments otherwise as SpatialChainForwardDynamics. Allocates nothing.
+double SpatialChainForwardDynamicsOnTurntable(
+    const SpatialChain& chain, SpatialChainWorkspace& ws, const SpatialTurntable& turntable,
+    double psi, double psi_dot, double torque, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Vector3d& gravity,
+    std::span<const SpatialPointForce> forces, const Eigen::Ref<const Eigen::VectorXd>& tau,
+    Eigen::Ref<Eigen::VectorXd> qdd);
+
+// Angular momentum (N m s, world) of the chain's bodies about the world origin,
+// sum_i m_i r_Ci x v_Ci + R_i I_Ci R_i^T omega_i, from the kinematics of (q, v, base). With a
+// free turntable, axis . (this + J_s psi' axis) is conserved when no torque acts about the axis.
+Eigen::Vector3d SpatialChainAngularMomentum(const SpatialChain& chain, SpatialChainWorkspace& ws,
+                                            const SpatialChainBase& base,
+                                            const Eigen::Ref<const Eigen::VectorXd>& q,
+                                            const Eigen::Ref<const Eigen::VectorXd>& v);
 
 // tau = H(q) a + b(q, v, base) (N m, 3n) by the recursive Newton-Euler equations in the world
 // frame (an independent route from the articulated-body algorithm), O(n). Allocates nothing.

@@ -230,7 +230,6 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
         nq_(model.Chain()->Dofs()),
         tip_index_(model.Chain()->BodyCount()),
         mount_(LuffingRotation(model.Params())),
-        foot_(model.Params().slewing.foot),
         tip0_(TipAtZero(model.Params())),
         gravity_(0.0, 0.0, -model.Params().gravity),
         qdd_(VectorXd::Zero(model.Chain()->Dofs())),
@@ -239,6 +238,8 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
         newton_rhs_(VectorXd::Zero(model.Chain()->Dofs())),
         newton_w_(VectorXd::Zero(model.Chain()->Dofs())) {
     forces_[0].x = chain_->Length();
+    turntable_.mount = mount_;
+    turntable_.foot = model.Params().slewing.foot;
   }
 
   // The preconditioner of CVODE's Newton-Krylov iteration (docs/rfe-model.md sec. 16): the
@@ -278,22 +279,12 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
   }
 
  private:
-  // The prescribed motion of body 0 (the foot piece) the slew makes: R_W0 = R_z(psi) R_luff,
-  // omega = psi' e_z, alpha = psi'' e_z, the foot point r_A = R_z(psi) A with r_A' = omega x r_A
-  // and r_A'' = alpha x r_A + omega x (omega x r_A).
+  // The prescribed motion of body 0 (the foot piece) the slew makes (rfe::SpatialTurntable):
+  // R_W0 = R_z(psi) R_luff, omega = psi' e_z, alpha = psi'' e_z, the foot point r_A = R_z(psi) A
+  // with r_A' = omega x r_A and r_A'' = alpha x r_A + omega x (omega x r_A).
   void OnNewTime() override {
-    const double c = std::cos(slew_.psi), s = std::sin(slew_.psi);
-    Eigen::Matrix3d rz;
-    rz << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-    rotation_ = rz;
-    const Vector3d ez = Vector3d::UnitZ();
-    base_.rotation = rz * mount_;
-    base_.angular_velocity = slew_.psi_dot * ez;
-    base_.angular_acceleration = slew_.psi_ddot * ez;
-    base_.position = rz * foot_;
-    base_.velocity = base_.angular_velocity.cross(base_.position);
-    base_.acceleration = base_.angular_acceleration.cross(base_.position) +
-                         base_.angular_velocity.cross(base_.velocity);
+    base_ = turntable_.BaseAt(slew_.psi, slew_.psi_dot, slew_.psi_ddot);
+    rotation_ = base_.rotation * mount_.transpose();  // R_z(psi)
   }
 
   void Evaluate(double t, const Eigen::Ref<const VectorXd>& x, double* xdot, double* y,
@@ -339,7 +330,8 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
   rfe::SpatialChainWorkspace ws_;
   int nq_, tip_index_;
   Eigen::Matrix3d mount_;
-  Vector3d foot_, tip0_, gravity_;
+  rfe::SpatialTurntable turntable_;  // about e_z, the foot at A
+  Vector3d tip0_, gravity_;
   VectorXd qdd_;
   VectorXd no_tau_;  // no extra joint torques
   rfe::SpatialPointForce forces_[1];  // the rope at the tip

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -438,6 +439,200 @@ TEST(SpatialChain, PointForcesEnterAsJacobianTransposed) {
   SpatialChainForwardDynamics(chain, ws, base, q, v, g, {&f, 1}, Eigen::VectorXd(), with_force);
   SpatialChainForwardDynamics(chain, ws, base, q, v, g, {}, jac.transpose() * f.force, with_torque);
   EXPECT_LT((with_force - with_torque).norm(), 1e-8 * with_force.norm());
+}
+
+// A 4-joint chain for the turntable's conservation test (soft: the joints swing visibly).
+SpatialChain SoftChainForTurntable() {
+  std::vector<SpatialChainBody> bodies(5);
+  for (int i = 0; i <= 4; ++i) {
+    bodies[i] = {1.0 + 0.1 * i, 2.0 - 0.1 * i, 0.5, Eigen::Vector3d(0.1, 0.15, 0.18)};
+  }
+  std::vector<SpatialChainJoint> joints(4);
+  for (SpatialChainJoint& j : joints) j.stiffness = Eigen::Vector3d(150.0, 400.0, 500.0);
+  return SpatialChain(bodies, joints);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A free turntable (the slewing-torque drive): psi is a coordinate.
+
+// A tilted turntable with the foot off its axis, inertia and damping.
+SpatialTurntable RandomTurntable(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SpatialTurntable t;
+  t.axis = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 1.0).normalized();
+  t.mount = RandomRotation(rng);
+  t.foot = Eigen::Vector3d(1.5 + 0.5 * u(rng), 0.4 * u(rng), 2.5);
+  t.inertia = 40.0 * (1.5 + u(rng));
+  t.damping = 3.0 * (1.0 + u(rng));
+  return t;
+}
+
+// The turntable's psi'' and the chain's q'' are those of the prescribed foot at that psi'': the
+// prescribed ABA at BaseAt(psi, psi', psi'') returns the same q''. And the turntable's own
+// equation, checked through the chain's angular momentum about the axis (independent of the
+// ABA: kinematics only): d/dt (u . L_chain) = u . (moments of gravity and of the point forces
+// about the origin) + (M - b psi' - J_s psi''), the last the turntable's torque on body 0; the
+// derivative by central differences along the motion, extrapolated (tolerance 1e-8 of the terms;
+// measured at most 2.3e-10).
+TEST(SpatialChain, FreeTurntableBalancesTheChainsAngularMomentum) {
+  std::mt19937 rng(61);
+  for (const int n : {0, 1, 4, 12}) {
+    const SpatialChain chain = RandomChain(n, rng);
+    SpatialChainWorkspace ws(chain);
+    const int dofs = chain.Dofs();
+    for (int trial = 0; trial < 3; ++trial) {
+      const SpatialTurntable t = RandomTurntable(rng);
+      const double psi = 0.9 * trial - 0.4, psi_dot = 0.7 - 0.5 * trial,
+                   torque = 150.0 - 90 * trial;
+      const Eigen::VectorXd q = RandomAngles(n, rng, 0.8), v = RandomAngles(n, rng, 1.5);
+      const Eigen::VectorXd tau = RandomAngles(n, rng, 30.0);
+      const Eigen::Vector3d g(0.2, -0.1, -9.81);
+      const std::vector<SpatialPointForce> forces = {
+          {chain.Length(), Eigen::Vector3d(30.0, -20.0, 45.0)},
+          {0.25 * chain.Bodies()[0].length, Eigen::Vector3d(-8.0, 12.0, 3.0)}};  // on body 0
+      Eigen::VectorXd qdd(dofs), qdd_prescribed(dofs);
+      const double psi_ddot = SpatialChainForwardDynamicsOnTurntable(
+          chain, ws, t, psi, psi_dot, torque, q, v, g, forces, tau, qdd);
+      const SpatialChainBase base = t.BaseAt(psi, psi_dot, psi_ddot);
+      SpatialChainForwardDynamics(chain, ws, base, q, v, g, forces, tau, qdd_prescribed);
+      EXPECT_LT((qdd - qdd_prescribed).norm(), kRoundOff * (1.0 + qdd.norm())) << "n = " << n;
+
+      // d/dt (u . L) by central differences along (psi, psi', q, v) -> + h (psi', psi'', v, q''),
+      // Richardson-extrapolated from h and h / 2 (error O(h^4) + round-off eps |L| / h).
+      constexpr double kH = 1e-5;
+      const auto momentum = [&](double h) {
+        const SpatialChainBase b = t.BaseAt(psi + h * psi_dot, psi_dot + h * psi_ddot, 0.0);
+        const Eigen::VectorXd qh = q + h * v, vh = v + h * qdd;
+        return t.axis.dot(SpatialChainAngularMomentum(chain, ws, b, qh, vh));
+      };
+      const double coarse = (momentum(kH) - momentum(-kH)) / (2.0 * kH);
+      const double fine = (momentum(0.5 * kH) - momentum(-0.5 * kH)) / kH;
+      const double rate = (4.0 * fine - coarse) / 3.0;
+      SpatialChainKinematics(chain, base, q, v, ws);
+      Eigen::Vector3d external = Eigen::Vector3d::Zero();
+      for (int i = 0; i < chain.BodyCount(); ++i) {
+        external += ws.centroid[i].cross(chain.Bodies()[i].mass * g);
+      }
+      for (const SpatialPointForce& f : forces) {
+        external += SpatialChainPointPosition(chain, ws, f.x).cross(f.force);
+      }
+      const double drive = torque - t.damping * psi_dot - t.inertia * psi_ddot;
+      const double want = t.axis.dot(external) + drive;
+      EXPECT_LT(std::abs(rate - want), 1e-8 * (std::abs(want) + std::abs(drive) + 1.0))
+          << "n = " << n << ", trial " << trial << ": " << rate << " vs " << want;
+    }
+  }
+}
+
+// One rigid body on the turntable (no joints): (J_s + I_u) psi'' = M - b psi' + u . (r_C x m g),
+// I_u the body's moment of inertia about the axis (its centroidal inertia turned into the world,
+// plus m times the squared distance of the centroid from the axis). Closed form, round-off.
+TEST(SpatialChain, RigidBodyOnATurntableTurnsByItsMomentOfInertia) {
+  std::mt19937 rng(67);
+  const SpatialChainBody body{2.0, 30.0, 0.7, Eigen::Vector3d(0.4, 2.5, 3.1)};
+  const SpatialChain chain({body}, {});
+  SpatialChainWorkspace ws(chain);
+  for (int trial = 0; trial < 4; ++trial) {
+    const SpatialTurntable t = RandomTurntable(rng);
+    const double psi = 0.6 * trial, psi_dot = 0.3 * trial, torque = 80.0;
+    const Eigen::Vector3d g(0.1, 0.3, -9.81);
+    Eigen::VectorXd none(0);
+    const double psi_ddot = SpatialChainForwardDynamicsOnTurntable(
+        chain, ws, t, psi, psi_dot, torque, none, none, g, {}, Eigen::VectorXd(), none);
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(psi, t.axis).toRotationMatrix() * t.mount;
+    const Eigen::Vector3d c =
+        Eigen::AngleAxisd(psi, t.axis).toRotationMatrix() * t.foot + body.centroid * r.col(0);
+    const Eigen::Vector3d off_axis = c - t.axis.dot(c) * t.axis;
+    const double i_u = t.axis.dot(r * body.inertia.asDiagonal() * r.transpose() * t.axis) +
+                       body.mass * off_axis.squaredNorm();
+    // The body's gyroscopic moment about the axis vanishes: its angular velocity is along u.
+    const double want =
+        (torque - t.damping * psi_dot + t.axis.dot(c.cross(body.mass * g))) / (t.inertia + i_u);
+    EXPECT_NEAR(psi_ddot, want, 1e-12 * std::abs(want)) << trial;
+  }
+}
+
+// Undamped, no slewing torque, gravity along the axis: the turntable and the chain conserve
+// their angular momentum about the axis and their energy. RK4 written here, 4 joints, 2 s, at
+// h = 2 ms and 1 ms: the drifts are RK4's truncation, so they must shrink about 16-fold on halving
+// h (accepted 10..40, as UndampedChainConservesEnergyWithFourthOrderDrift) and stay below 1e-6
+// of the momentum and of the largest kinetic energy at 1 ms.
+struct TurntableDrift {
+  double momentum = 0.0, energy = 0.0, start_momentum = 0.0, exchanged = 0.0, kinetic_max = 0.0;
+};
+
+TurntableDrift RunFreeTurntable(double dt) {
+  const SpatialChain chain = SoftChainForTurntable();
+  SpatialChainWorkspace ws(chain);
+  SpatialTurntable t;
+  t.mount = Eigen::AngleAxisd(-0.9, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  t.foot = Eigen::Vector3d(1.5, 0.0, 2.5);
+  t.inertia = 60.0;
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  const int dofs = chain.Dofs();
+  // x = [psi, q, psi', v].
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * dofs + 2);
+  for (int i = 0; i < dofs; ++i) {
+    x[1 + i] = 0.05 * std::sin(1.0 + i);
+    x[dofs + 2 + i] = 0.3 * std::cos(i);
+  }
+  x[dofs + 1] = 0.8;
+  const auto derivative = [&](const Eigen::VectorXd& s) {
+    Eigen::VectorXd d(s.size()), qdd(dofs);
+    const double psi_ddot = SpatialChainForwardDynamicsOnTurntable(
+        chain, ws, t, s[0], s[dofs + 1], 0.0, s.segment(1, dofs), s.segment(dofs + 2, dofs), g, {},
+        Eigen::VectorXd(), qdd);
+    d[0] = s[dofs + 1];
+    d.segment(1, dofs) = s.segment(dofs + 2, dofs);
+    d[dofs + 1] = psi_ddot;
+    d.segment(dofs + 2, dofs) = qdd;
+    return d;
+  };
+  // [momentum about the axis, energy, the chain's kinetic energy].
+  const auto invariants = [&](const Eigen::VectorXd& s) {
+    const SpatialChainBase b = t.BaseAt(s[0], s[dofs + 1], 0.0);
+    const Eigen::VectorXd q = s.segment(1, dofs), v = s.segment(dofs + 2, dofs);
+    const double kinetic = SpatialChainKineticEnergy(chain, ws, b, q, v);
+    const double momentum =
+        t.inertia * s[dofs + 1] + t.axis.dot(SpatialChainAngularMomentum(chain, ws, b, q, v));
+    const double energy = 0.5 * t.inertia * s[dofs + 1] * s[dofs + 1] + kinetic +
+                          SpatialChainGravityEnergy(chain, ws, b, q, g) +
+                          SpatialChainElasticEnergy(chain, q);
+    return Eigen::Vector3d(momentum, energy, kinetic);
+  };
+  const Eigen::Vector3d start = invariants(x);
+  TurntableDrift d;
+  d.start_momentum = start[0];
+  const int steps = static_cast<int>(std::lround(2.0 / dt));
+  for (int step = 0; step < steps; ++step) {
+    const Eigen::VectorXd k1 = derivative(x), k2 = derivative(x + 0.5 * dt * k1),
+                          k3 = derivative(x + 0.5 * dt * k2), k4 = derivative(x + dt * k3);
+    x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    const Eigen::Vector3d now = invariants(x);
+    d.momentum = std::max(d.momentum, std::abs(now[0] - start[0]));
+    d.energy = std::max(d.energy, std::abs(now[1] - start[1]));
+    d.kinetic_max = std::max(d.kinetic_max, now[2]);
+    d.exchanged = std::max(d.exchanged, std::abs(t.inertia * (x[dofs + 1] - 0.8)));
+  }
+  return d;
+}
+
+TEST(SpatialChain, FreeTurntableConservesAngularMomentumAndEnergy) {
+  const TurntableDrift coarse = RunFreeTurntable(2e-3), fine = RunFreeTurntable(1e-3);
+  // The momentum really moves between the turntable and the chain (else the test is empty).
+  EXPECT_GT(fine.exchanged, 1e-2 * std::abs(fine.start_momentum));
+  EXPECT_LT(fine.momentum, 1e-6 * std::abs(fine.start_momentum));
+  EXPECT_LT(fine.energy, 1e-6 * fine.kinetic_max);
+  const double momentum_ratio = coarse.momentum / fine.momentum;
+  const double energy_ratio = coarse.energy / fine.energy;
+  EXPECT_GT(momentum_ratio, 10.0);
+  EXPECT_LT(momentum_ratio, 40.0);
+  EXPECT_GT(energy_ratio, 10.0);
+  EXPECT_LT(energy_ratio, 40.0);
+  std::cout << "[ measured ] free turntable, 2 s at 1 ms: |dL| " << fine.momentum << " of "
+            << fine.start_momentum << " N m s (exchanged up to " << fine.exchanged << "), |dE| "
+            << fine.energy << " J (kinetic up to " << fine.kinetic_max
+            << " J); ratios on halving h: " << momentum_ratio << ", " << energy_ratio << "\n";
 }
 
 // ---------------------------------------------------------------------------------------------
