@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 
 #include "rfe/constrained_system.h"
@@ -216,15 +217,29 @@ TEST(Allocation, SpatialChainAlgorithmsAllocateNothing) {
       SpatialChainBase::Slewing(Eigen::Matrix3d::Identity(), Eigen::Vector3d::UnitZ(), 0.3, 0.2, 0.1);
   const SpatialPointForce forces[] = {{chain.Length(), Eigen::Vector3d(1e3, -2e3, 5e2)}};
   const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  SpatialTurntable turntable;
+  turntable.foot = Eigen::Vector3d(1.5, 0.0, 2.5);
+  turntable.inertia = 4e4;
+  SpatialChainArmatureFactor factor(chain);
+  const Eigen::VectorXd armature = Eigen::VectorXd::Constant(3 * n, 0.5);
+  Eigen::VectorXd y(3 * n);
+  double psi_ddot = 0.0;
   EXPECT_EQ(Allocations([&] {
               SpatialChainKinematics(chain, base, q, v, ws);
               SpatialChainForwardDynamics(chain, ws, base, q, v, g, forces, none, qdd);
               SpatialChainInverseDynamics(chain, ws, base, q, v, qdd, g, forces, tau);
               SpatialChainMassMatrix(chain, ws, q, h);
               SpatialChainKineticEnergy(chain, ws, base, q, v);
+              psi_ddot = SpatialChainForwardDynamicsOnTurntable(chain, ws, turntable, 0.3, 0.2,
+                                                                1e3, q, v, g, forces, none, qdd);
+              SpatialChainAngularMomentum(chain, ws, turntable.BaseAt(0.3, 0.2, 0.0), q, v);
+              SpatialChainArmatureFactorize(chain, q, armature, factor);
+              SpatialChainArmatureSolve(chain, factor, tau, y);
             }),
             0);
   EXPECT_TRUE(qdd.allFinite());
+  EXPECT_TRUE(std::isfinite(psi_ddot));
+  EXPECT_TRUE(y.allFinite());
 }
 
 }  // namespace
