@@ -441,19 +441,7 @@ TEST(SpatialChain, PointForcesEnterAsJacobianTransposed) {
   EXPECT_LT((with_force - with_torque).norm(), 1e-8 * with_force.norm());
 }
 
-// A 4-joint chain for the turntable's conservation test (soft: the joints swing visibly).
-SpatialChain SoftChainForTurntable() {
-  std::vector<SpatialChainBody> bodies(5);
-  for (int i = 0; i <= 4; ++i) {
-    bodies[i] = {1.0 + 0.1 * i, 2.0 - 0.1 * i, 0.5, Eigen::Vector3d(0.1, 0.15, 0.18)};
-  }
-  std::vector<SpatialChainJoint> joints(4);
-  for (SpatialChainJoint& j : joints) j.stiffness = Eigen::Vector3d(150.0, 400.0, 500.0);
-  return SpatialChain(bodies, joints);
-}
-
-// ---------------------------------------------------------------------------------------------
-// A free turntable (the slewing-torque drive): psi is a coordinate.
+SpatialChain SoftChain(int n, bool damped);  // (d) below: soft joints that swing visibly
 
 // A tilted turntable with the foot off its axis, inertia and damping.
 SpatialTurntable RandomTurntable(std::mt19937& rng) {
@@ -562,7 +550,7 @@ struct TurntableDrift {
 };
 
 TurntableDrift RunFreeTurntable(double dt) {
-  const SpatialChain chain = SoftChainForTurntable();
+  const SpatialChain chain = SoftChain(4, false);
   SpatialChainWorkspace ws(chain);
   SpatialTurntable t;
   t.mount = Eigen::AngleAxisd(-0.9, Eigen::Vector3d::UnitY()).toRotationMatrix();
