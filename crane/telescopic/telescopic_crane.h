@@ -3,7 +3,8 @@
 // II; docs/telescopic-crane.md) as a crane::CraneDefinition: its channels, its forms
 // (TelescopicModel) and its drive problem — the three-phase slewing acceleration with the
 // coasting phase at psi'' = 0 and the end conditions psi(T) = psi_T, psi'(T) = 0 eliminated
-// exactly; the residual sway after T as the functional.
+// exactly, or the three-phase slewing torque with them as constraints; the residual sway after T
+// as the functional.
 
 #include <memory>
 #include <string>
@@ -25,7 +26,9 @@ class TelescopicCrane final : public CraneDefinition {
   std::string Title() const override {
     return "telescopic truck crane slewing its load to a target with no residual sway";
   }
-  std::vector<std::string> Variants() const override { return {"acceleration"}; }
+  // "acceleration" (psi'' prescribed, the end conditions exact) and "torque" (the slewing torque
+  // M, psi a coordinate, the end conditions as constraints).
+  std::vector<std::string> Variants() const override { return {"acceleration", "torque"}; }
   // The rigid boom, the spatial modes turning with psi (the default, m = 3) and the full spatial
   // RFE chain (docs/telescopic-crane.md).
   std::vector<BoomForm> Forms() const override {
@@ -50,6 +53,11 @@ class TelescopicCrane final : public CraneDefinition {
   // The naive trapezoid: nodal psi'' = a before t_R, 0 at t_R and t_H, -b after t_H, with a and b
   // such that psi(T) = psi_T and psi'(T) = 0 (a = b when the two phases mirror each other).
   Eigen::VectorXd NaiveTrapezoid() const;
+  // The torque variant's start: the naive trapezoid's pattern in torque (M_a at the start-up
+  // nodes before t_R, 0 coasting, -M_b at the braking nodes after t_H) with (M_a, M_b) such that
+  // the rigid crane in the torque variant ends at psi_T at rest (psi'(T) = 0). Throws
+  // std::runtime_error if a rigid run fails.
+  Eigen::VectorXd NaiveTorque() const;
 
  private:
   TelescopicParams params_;

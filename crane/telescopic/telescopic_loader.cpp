@@ -11,8 +11,9 @@ using Rule = NumberRule;
 using Bound = NumberRule::Bound;
 
 const std::vector<std::string> kCraneKeys = {"kind", "name", "gravity"};
-const std::vector<std::string> kSlewingKeys = {"foot",    "luffing_angle", "target", "max_rate",
-                                               "max_acceleration", "inertia", "damping"};
+const std::vector<std::string> kSlewingKeys = {
+    "foot",    "luffing_angle", "target",     "max_rate",        "max_acceleration",
+    "inertia", "damping",       "max_torque", "angle_tolerance", "rate_tolerance"};
 const std::vector<std::string> kRopeKeys = {"EA", "damping_time", "length"};
 const std::vector<std::string> kLoadKeys = {"mass", "air_damping"};
 const std::vector<std::string> kMotionKeys = {"t_R", "t_H", "T", "n1", "n2", "observation",
@@ -60,6 +61,14 @@ std::unique_ptr<CraneDefinition> LoadTelescopicCrane(const ParameterTable& top,
       slewing->Real("max_acceleration", p.slewing.max_acceleration, Rule::Positive("rad/s^2"));
   p.slewing.inertia = slewing->Real("inertia", p.slewing.inertia, Rule::NonNegative("kg m^2"));
   p.slewing.damping = slewing->Real("damping", p.slewing.damping, Rule::NonNegative("N m s/rad"));
+  p.slewing.max_torque = slewing->Real("max_torque", p.slewing.max_torque, Rule::Positive("N m"));
+  if (const auto a = slewing->OptionalReal(
+          "angle_tolerance", Rule::Between(Bound::kOpen, 0.0, 90.0, Bound::kClosed, "degrees",
+                                           "(on psi(T) in the torque variant)"))) {
+    p.slewing.angle_tolerance = *a * kDegree;
+  }
+  p.slewing.rate_tolerance =
+      slewing->Real("rate_tolerance", p.slewing.rate_tolerance, Rule::Positive("rad/s"));
 
   const auto rope = top.Subtable("rope", kRopeKeys);
   p.rope.EA = rope->Real("EA", p.rope.EA, Rule::Positive("N"));

@@ -37,6 +37,11 @@ void ValidateParams(const TelescopicParams& p) {
           p.slewing.max_acceleration);
   Require(nonneg(p.slewing.inertia), "slewing.inertia", ">= 0 kg m^2", p.slewing.inertia);
   Require(nonneg(p.slewing.damping), "slewing.damping", ">= 0 N m s/rad", p.slewing.damping);
+  Require(pos(p.slewing.max_torque), "slewing.max_torque", "> 0 N m", p.slewing.max_torque);
+  Require(pos(p.slewing.angle_tolerance), "slewing.angle_tolerance", "> 0 rad",
+          p.slewing.angle_tolerance);
+  Require(pos(p.slewing.rate_tolerance), "slewing.rate_tolerance", "> 0 rad/s",
+          p.slewing.rate_tolerance);
   Require(pos(p.rope.EA), "rope.EA", "> 0 N", p.rope.EA);
   Require(nonneg(p.rope.damping_time), "rope.damping_time", ">= 0 s", p.rope.damping_time);
   Require(pos(p.rope.length), "rope.length", "> 0 m", p.rope.length);
@@ -113,6 +118,14 @@ const ChannelTable& OutputChannels() {
     add(kTipLateral, "tip_lateral_deflection", "m",
         "the tip's displacement from its undeformed position along the upper structure's "
         "lateral direction R_z(psi) e_y (0 on the rigid boom)", true);
+    add(kSlewTorque, "slewing_torque", "N m",
+        "torque M of the slewing drive on the upper structure: the drive in the torque variant, "
+        "the torque the prescribed slew needs in the acceleration variant (against J_s, b_s, the "
+        "boom and the rope); after T the brake's",
+        true);
+    add(kSlewPower, "slewing_power", "W", "power M psi' the slewing drive puts into the crane");
+    add(kAngularMomentum, "angular_momentum", "N m s",
+        "angular momentum about the slewing axis of the upper structure, the boom and the load");
     return t;
   }();
   return table;
@@ -122,7 +135,7 @@ const ChannelTable& EnergyChannels() {
   static const ChannelTable table = [] {
     ChannelTable t;
     t.Add({"kinetic", "J",
-           "kinetic energy of the load (and of the boom on the modal and full forms)"});
+           "kinetic energy of the load, the boom and the upper structure (J_s)"});
     t.Add({"gravity", "J",
            "potential of gravity of the load (and of the boom on the modal and full forms; z = 0 "
            "on the slewing ring's plane)"});
@@ -135,13 +148,21 @@ const ChannelTable& EnergyChannels() {
   return table;
 }
 
-const ChannelTable& DriveChannels() {
-  static const ChannelTable table = [] {
+const ChannelTable& DriveChannels(std::string_view variant) {
+  static const ChannelTable acceleration = [] {
     ChannelTable t;
     t.Add({"psi", "rad/s^2", "slewing acceleration psi'' of the upper structure"});
     return t;
   }();
-  return table;
+  static const ChannelTable torque = [] {
+    ChannelTable t;
+    t.Add({"torque", "N m", "slewing torque M of the drive on the upper structure"});
+    return t;
+  }();
+  if (variant == "acceleration") return acceleration;
+  if (variant == "torque") return torque;
+  throw std::invalid_argument("variant must be acceleration or torque, got '" +
+                              std::string(variant) + "'");
 }
 
 Eigen::Matrix3d LuffingRotation(const TelescopicParams& params) {
@@ -164,9 +185,8 @@ TelescopicModel::TelescopicModel(const TelescopicParams& params, const ModelOpti
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   if (options_.variant.empty()) options_.variant = "acceleration";
-  if (options_.variant != "acceleration") {
-    throw std::invalid_argument("variant must be acceleration, got '" + options_.variant + "'");
-  }
+  (void)DriveChannels(options_.variant);  // throws for an unknown variant
+  torque_driven_ = options_.variant == "torque";
   ValidateParams(params);
   rope_stiffness_ = params.rope.EA / params.rope.length;
   const double m = params.load.mass, g = params.gravity;
@@ -175,14 +195,34 @@ TelescopicModel::TelescopicModel(const TelescopicParams& params, const ModelOpti
   tip_at_rest_ = TipAtZero(params);
   if (options_.form == BoomForm::kFull) BuildFullBoom();
   if (options_.form == BoomForm::kModal) BuildModalBoom();
+  ComputeBoomSlewInertia();
   // At rest: kinetic 0, gravity m g z_eq, rope 1/2 k dl^2 with dl the static stretch.
   equilibrium_energy_ =
       m * g * EquilibriumAt(params.slewing.target).z() + 0.5 * rope_stiffness_ * stretch * stretch;
-  const int dof = Dof();
-  x0_ = VectorXd::Zero(2 * dof);
-  const int nphi = dof - 3;  // 0 on the rigid boom
-  x0_.head(nphi) = phi0_;
-  x0_.segment<3>(nphi) = EquilibriumAt(0.0);
+  const int dof = Dof(), o = SlewDofs();
+  x0_ = VectorXd::Zero(2 * dof);  // psi = 0, at rest
+  const int nphi = dof - 3 - o;   // 0 on the rigid boom
+  x0_.segment(o, nphi) = phi0_;
+  x0_.segment<3>(o + nphi) = EquilibriumAt(0.0);
+}
+
+void TelescopicModel::ComputeBoomSlewInertia() {
+  // L_z of the undeformed chain turning at psi' = 1 about z: I_b (the chain's own bodies, with
+  // their rotary inertia; the modal form's I_0 is the same number from its constants).
+  std::shared_ptr<const rfe::SpatialChain> chain = chain_;
+  if (chain == nullptr) {
+    rfe::BeamSpec spec = params_.boom;
+    if (options_.elements > 0) spec.elements = options_.elements;
+    chain = std::make_shared<const rfe::SpatialChain>(
+        rfe::SpatialChainOf(rfe::SpatialRfeModel::Build(spec)));
+  }
+  rfe::SpatialTurntable turntable;
+  turntable.mount = LuffingRotation(params_);
+  turntable.foot = params_.slewing.foot;
+  rfe::SpatialChainWorkspace ws(*chain);
+  const VectorXd zero = VectorXd::Zero(chain->Dofs());
+  boom_slew_inertia_ =
+      rfe::SpatialChainAngularMomentum(*chain, ws, turntable.BaseAt(0.0, 1.0, 0.0), zero, zero).z();
 }
 
 void TelescopicModel::BuildFullBoom() {
@@ -290,14 +330,16 @@ Vector3d TelescopicModel::EquilibriumAt(double psi) const {
 std::string TelescopicModel::StateName(int i) const {
   // Rigid: [x_N, y_N, z_N, rates]; full: [phi_x_k, phi_y_k, phi_z_k (k = 1..n), x_N, y_N, z_N,
   // rates] with x torsion, y lateral and z luffing bending of sde k; modal: [p_1 .. p_m, x_N,
-  // y_N, z_N, rates].
+  // y_N, z_N, rates]; the torque variant puts psi first in each half.
   static const char* load[] = {"x_N", "y_N", "z_N"};
   static const char* axis[] = {"phi_x_", "phi_y_", "phi_z_"};
-  const int dof = Dof();
+  const int dof = Dof(), o = SlewDofs();
   if (i < 0 || i >= 2 * dof) return "x[" + std::to_string(i) + "]";
-  const int j = i % dof;
+  int j = i % dof;
   const std::string rate = i >= dof ? "_dot" : "";
-  const int nphi = dof - 3;
+  if (j < o) return "psi" + rate;  // the torque variant's slewing angle
+  j -= o;
+  const int nphi = dof - 3 - o;
   if (j >= nphi) return load[j - nphi] + rate;
   if (IsModal()) return "p_" + std::to_string(j + 1) + rate;
   return axis[j % 3] + std::to_string(j / 3 + 1) + rate;

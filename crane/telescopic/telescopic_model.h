@@ -4,9 +4,14 @@
 // foot A at the fixed luffing angle theta, turns with it; the load hangs from the tip sheave T on
 // a hoist rope of fixed unstretched length l_u and swings in space.
 //
-// Drive (variant "acceleration"): the slewing acceleration psi'' prescribed by a drive function
-// on [0, T], zero after T. psi and psi' are then known functions of time (the drive's integrals,
-// exact), so they are not states.
+// Drive, variant "acceleration" (the default): the slewing acceleration psi'' prescribed by a
+// drive function on [0, T], zero after T. psi and psi' are then known functions of time (the
+// drive's integrals, exact), so they are not states.
+// Drive, variant "torque": the slewing torque M on [0, T] turns the upper structure (J_s, b_s)
+// with the boom against the rope's pull; psi is a coordinate, the first of each half of the state
+// (x = [psi, ..., psi', ...], the form's states below in between). After T the slewing brake
+// holds the upper structure at psi(T) (psi' = 0 from T on; the end condition |psi'(T)| <=
+// rate_tolerance keeps that step small).
 // Forms:
 //   rigid (m = 0): the tip is r_T(t) = R_z(psi(t)) (A + L e_b), e_b = (cos theta, 0, sin theta);
 //     the state is the load's alone, x = [x_N, y_N, z_N, x_N', y_N', z_N'] (inertial frame {0},
@@ -22,6 +27,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -37,13 +43,15 @@ namespace rfekit::crane::telescopic {
 enum Output : int {
   kPsi, kPsiDot, kPsiDdot, kXN, kYN, kZN, kXNDot, kYNDot, kZNDot, kXT, kYT, kZT, kSway, kSwing,
   kRopeForce, kRopeElongation, kResidualEnergy, kSheavePower, kDissipation, kTipLateral,
-  kOutputCount
+  kSlewTorque, kSlewPower, kAngularMomentum, kOutputCount
 };
 enum Energy : int { kKinetic, kGravity, kRope, kBoomElastic, kEnergyCount };
 
 const ChannelTable& OutputChannels();
 const ChannelTable& EnergyChannels();
-const ChannelTable& DriveChannels();  // psi'' (rad/s^2)
+// The drive of a variant: "psi" (psi'', rad/s^2) for "acceleration", "torque" (M, N m) for
+// "torque". Throws std::invalid_argument for another variant.
+const ChannelTable& DriveChannels(std::string_view variant = "acceleration");
 
 // The boom's geometry in the upper structure's frame {U} at psi = 0: the undeformed tip
 // r_T(0) = A + L e_b.
@@ -68,11 +76,12 @@ class TelescopicModel final : public CraneModel {
   int Elements() const override {
     return beam_ != nullptr ? beam_->ElementCount() : params_.boom.elements;
   }
-  // The load's 3, plus 3 rotations per sde on the full form or the m modal coordinates.
-  int Dof() const override { return 3 + static_cast<int>(phi0_.size()); }
+  // The load's 3, plus 3 rotations per sde on the full form or the m modal coordinates, plus psi
+  // in the torque variant.
+  int Dof() const override { return SlewDofs() + 3 + static_cast<int>(phi0_.size()); }
   int StateSize() const override { return 2 * Dof(); }
   std::string StateName(int i) const override;
-  const ChannelTable& Drives() const override { return DriveChannels(); }
+  const ChannelTable& Drives() const override { return DriveChannels(options_.variant); }
   const ChannelTable& Outputs() const override { return OutputChannels(); }
   const ChannelTable& Energies() const override { return EnergyChannels(); }
   double StartTime() const override { return 0.0; }
@@ -85,6 +94,12 @@ class TelescopicModel final : public CraneModel {
   std::unique_ptr<System> MakeSystem() const override;
 
   const TelescopicParams& Params() const { return params_; }
+  // The torque variant: psi is the state's first coordinate (1 slewing dof), else 0.
+  bool TorqueDriven() const { return torque_driven_; }
+  int SlewDofs() const { return torque_driven_ ? 1 : 0; }
+  // kg m^2: the undeformed boom's moment of inertia about the slewing axis (its rfe chain at
+  // q = 0, the division of the form), I_b.
+  double BoomSlewInertia() const { return boom_slew_inertia_; }
   double RopeStiffness() const { return rope_stiffness_; }  // N/m, k_r = EA / l_u
   double StaticStretch() const;                             // m, m_N g / k_r
   double RopeFrequency() const;                             // rad/s, sqrt(k_r / m_N)
@@ -113,10 +128,13 @@ class TelescopicModel final : public CraneModel {
  private:
   void BuildFullBoom();   // the full form: beam, chain, static deflection, tip at rest
   void BuildModalBoom();  // the modal form: beam, chain, modes, constants, static p, tip at rest
+  void ComputeBoomSlewInertia();  // I_b from the form's chain (the rigid form builds one for it)
 
   TelescopicParams params_;
   ModelOptions options_;
+  bool torque_driven_ = false;
   double rope_stiffness_ = 0.0;
+  double boom_slew_inertia_ = 0.0;
   double equilibrium_energy_ = 0.0;
   double highest_frequency_ = 0.0;
   Eigen::Vector3d tip_at_rest_ = Eigen::Vector3d::Zero();

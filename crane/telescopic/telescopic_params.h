@@ -27,6 +27,14 @@ struct SlewingParams {
   double max_acceleration = 0.2;          // rad/s^2, bound on the nodal psi''
   double inertia = 4e4;                   // kg m^2, J_s of the upper structure about z
   double damping = 0.0;                   // N m s/rad, b_s of the slewing drive
+  // The slewing torque variant ("torque": the drive is the torque M on the upper structure,
+  // psi a coordinate): |M| <= max_torque (nodal bounds), and the end conditions, which the torque
+  // cannot meet exactly, as constraints |psi(T) - psi_T| <= angle_tolerance and
+  // |psi'(T)| <= rate_tolerance. In the acceleration variant max_torque bounds the torque the
+  // prescribed slew needs.
+  double max_torque = 4.0e5;              // N m, |M| limit
+  double angle_tolerance = 0.1 * kDegree;  // rad, on psi(T)
+  double rate_tolerance = 1e-3;           // rad/s, on psi'(T)
 };
 
 // The hoist rope: one fall from the tip sheave T to the load, drum held while slewing.

@@ -1,9 +1,11 @@
-// The right-hand sides of the telescopic crane (docs/telescopic-crane.md). Rigid boom: the
-// prescribed slew moves the tip sheave on a circle; the load swings on the elastic rope below it.
-// Modal form: the boom's spatial modes in the turning frame move the tip. Full form: the slew
-// prescribes the foot piece of the spatial RFE chain, whose tip carries the rope; the chain's
-// forward dynamics (O(n)) gives phi''. The rope and the load are the same on every form
-// (RopeAndLoad).
+// The right-hand sides of the telescopic crane (docs/telescopic-crane.md). Rigid boom: the slew
+// moves the tip sheave on a circle; the load swings on the elastic rope below it. Modal form: the
+// boom's spatial modes in the turning frame move the tip. Full form: the slew moves the foot piece
+// of the spatial RFE chain, whose tip carries the rope; the chain's forward dynamics (O(n)) gives
+// phi''. The rope and the load are the same on every form (RopeAndLoad). In the acceleration
+// variant the slew is prescribed; in the torque variant psi is a coordinate while the drive turns
+// the upper structure ([0, T], "free") and held by the brake after T: each form then solves its
+// psi row with the boom's (docs/telescopic-crane.md "The slewing torque variant").
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,6 +25,8 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 
 constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
+// Times within this (relative) count as the same (crane::Simulator's rule for output rows).
+constexpr double kSameTime = 1e-9;
 
 struct SlewState {
   double psi = 0.0, psi_dot = 0.0, psi_ddot = 0.0;  // rad, rad/s, rad/s^2
@@ -84,6 +88,10 @@ class RopeAndLoad {
     a[2] = acc.z() - g_;
   }
   double LoadKinetic() const { return 0.5 * m_ * v_.squaredNorm(); }
+  // The load's angular momentum about the slewing axis z (N m s).
+  double LoadAngularMomentum() const { return m_ * (r_.x() * v_.y() - r_.y() * v_.x()); }
+  // The moment of the rope's pull on the tip about the slewing axis, (r_T x S e_TN)_z (N m).
+  double MomentOnTip() const { return S_ * (tip_.x() * u_.y() - tip_.y() * u_.x()); }
   double LoadGravity() const { return m_ * g_ * r_.z(); }
   double Strain() const { return dl_ > 0.0 ? 0.5 * k_ * dl_ * dl_ : 0.0; }
 
@@ -126,7 +134,13 @@ class TelescopicSystemBase : public System {
   TelescopicSystemBase(const TelescopicModel& model, bool reject_non_finite)
       : model_(&model),
         rope_(model),
+        dof_(model.Dof()),
+        o_(model.SlewDofs()),
+        inertia_(model.Params().slewing.inertia),
+        damping_(model.Params().slewing.damping),
         t_end_(model.Params().motion.T),
+        t_brake_(t_end_ + kSameTime * std::max(1.0, std::abs(t_end_))),
+        torque_driven_(model.TorqueDriven()),
         reject_non_finite_(reject_non_finite) {}
 
   int StateSize() const override { return model_->StateSize(); }
@@ -153,23 +167,63 @@ class TelescopicSystemBase : public System {
  protected:
   virtual void Evaluate(double t, const Eigen::Ref<const VectorXd>& x, double* xdot, double* y,
                         double* e) = 0;
-  // The form's part of a new time: the slew_ is already SlewAt(t).
-  virtual void OnNewTime() = 0;
-  // The slew at t (SlewAt), kept for the next call at the same t (RK4's middle stages share
-  // their time).
-  void Slew(double t) {
-    if (t == time_) return;
-    time_ = t;
-    slew_ = SlewAt(drives_, t, t_end_, &cursor_);
-    OnNewTime();
+  // The form's part of a new slew: slew_ is set (psi'' = 0 while free: the form's result).
+  virtual void OnNewSlew() = 0;
+  // The slew at (t, x). Acceleration variant: SlewAt(t), kept for the next call at the same t
+  // (RK4's middle stages share their time). Torque variant: psi and psi' from the state while
+  // free (t <= T; the drive's torque M(t) into torque_), the brake's hold after T (psi(T) from
+  // the state, psi' = psi'' = 0).
+  void Slew(double t, const Eigen::Ref<const VectorXd>& x) {
+    if (!torque_driven_) {
+      if (t == time_) return;
+      time_ = t;
+      slew_ = SlewAt(drives_, t, t_end_, &cursor_);
+      OnNewSlew();
+      return;
+    }
+    if (t != time_) {
+      time_ = t;
+      free_ = t <= t_brake_;
+      torque_ = free_ && !drives_.empty() ? drives_.front().Value(std::min(t, t_end_), &cursor_)
+                                          : 0.0;
+    }
+    slew_.psi = x[0];
+    slew_.psi_dot = free_ ? x[dof_] : 0.0;
+    slew_.psi_ddot = 0.0;
+    OnNewSlew();
+  }
+  // The torque variant's psi rows of xdot (psi', psi''; zero while the brake holds).
+  void WriteSlewRates(double* xdot) const {
+    if (o_ == 0) return;
+    xdot[0] = slew_.psi_dot;
+    xdot[dof_] = slew_.psi_ddot;
+  }
+  // The upper structure's own kinetic energy, 1/2 J_s psi'^2 (J).
+  double SlewKinetic() const { return 0.5 * inertia_ * slew_.psi_dot * slew_.psi_dot; }
+  // The outputs of the slewing drive: its torque (the drive's while free, else what the form
+  // says the prescribed slew or the brake needs), its power, the drive's damping b_s psi'^2 added
+  // to the dissipation, and the whole crane's angular momentum about z from the boom's part.
+  void WriteSlewOutputs(double torque, double boom_momentum, double* y) const {
+    const double w = slew_.psi_dot;
+    y[kSlewTorque] = torque;
+    y[kSlewPower] = torque * w;
+    y[kDissipation] += damping_ * w * w;
+    y[kAngularMomentum] = inertia_ * w + boom_momentum + rope_.LoadAngularMomentum();
   }
 
   const TelescopicModel* model_;
   RopeAndLoad rope_;
   SlewState slew_;
+  int dof_, o_;              // the state's half, the slew's dofs before the form's (0 or 1)
+  double inertia_, damping_;  // J_s, b_s
+  bool free_ = false;         // the torque variant's slew on [0, T]: psi'' from the dynamics
+  double torque_ = 0.0;       // N m, the drive's M(t) while free
 
  private:
-  double t_end_;
+  // T, and the brake's time: T up to the simulator's time tolerance, so that a step or an output
+  // row that ends within round-off of T still sees the slew of [0, T].
+  double t_end_, t_brake_;
+  bool torque_driven_;
   bool reject_non_finite_;
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;
@@ -181,10 +235,12 @@ class TelescopicSystemBase : public System {
 class TelescopicSystem final : public TelescopicSystemBase {
  public:
   explicit TelescopicSystem(const TelescopicModel& model)
-      : TelescopicSystemBase(model, false), tip0_(TipAtZero(model.Params())) {}
+      : TelescopicSystemBase(model, false),
+        tip0_(TipAtZero(model.Params())),
+        boom_inertia_(model.BoomSlewInertia()) {}
 
  private:
-  void OnNewTime() override {
+  void OnNewSlew() override {
     const double c = std::cos(slew_.psi), s = std::sin(slew_.psi);
     // r_T = R_z(psi) r_T(0), v_T = psi' e_z x r_T (tip0_ has y = 0 in {U}).
     tip_ = Vector3d(c * tip0_.x() - s * tip0_.y(), s * tip0_.x() + c * tip0_.y(), tip0_.z());
@@ -193,18 +249,23 @@ class TelescopicSystem final : public TelescopicSystemBase {
 
   void Evaluate(double t, const Eigen::Ref<const VectorXd>& x, double* xdot, double* y,
                 double* e) override {
-    Slew(t);
-    const Vector3d r(x[0], x[1], x[2]);
-    const Vector3d v(x[3], x[4], x[5]);
+    Slew(t, x);
+    const int o = o_;
+    const Vector3d r(x[o], x[o + 1], x[o + 2]);
+    const Vector3d v(x[dof_ + o], x[dof_ + o + 1], x[dof_ + o + 2]);
     rope_.Update(r, v, tip_, tip_velocity_);
+    // The psi row: (J_s + I_b) psi'' = M - b_s psi' + (r_T x S e_TN)_z.
+    const double j = inertia_ + boom_inertia_, w = slew_.psi_dot;
+    if (free_) slew_.psi_ddot = (torque_ - damping_ * w + rope_.MomentOnTip()) / j;
     if (xdot != nullptr) {
-      xdot[0] = v.x();
-      xdot[1] = v.y();
-      xdot[2] = v.z();
-      rope_.LoadAcceleration(xdot + 3);
+      WriteSlewRates(xdot);
+      xdot[o] = v.x();
+      xdot[o + 1] = v.y();
+      xdot[o + 2] = v.z();
+      rope_.LoadAcceleration(xdot + dof_ + o);
     }
     if (e != nullptr) {
-      e[kKinetic] = rope_.LoadKinetic();
+      e[kKinetic] = rope_.LoadKinetic() + SlewKinetic() + 0.5 * boom_inertia_ * w * w;
       e[kGravity] = rope_.LoadGravity();
       e[kRope] = rope_.Strain();
       e[kBoomElastic] = 0.0;  // the rigid boom stores none
@@ -212,10 +273,14 @@ class TelescopicSystem final : public TelescopicSystemBase {
     if (y != nullptr) {
       rope_.WriteOutputs(slew_, y);
       y[kTipLateral] = 0.0;
+      const double torque =
+          free_ ? torque_ : j * slew_.psi_ddot + damping_ * w - rope_.MomentOnTip();
+      WriteSlewOutputs(torque, boom_inertia_ * w, y);
     }
   }
 
   Vector3d tip0_;
+  double boom_inertia_;  // I_b
   Vector3d tip_ = Vector3d::Zero(), tip_velocity_ = Vector3d::Zero();  // at the slew's time
 };
 
@@ -233,6 +298,7 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
         tip0_(TipAtZero(model.Params())),
         gravity_(0.0, 0.0, -model.Params().gravity),
         qdd_(VectorXd::Zero(model.Chain()->Dofs())),
+        qdd_scratch_(VectorXd::Zero(model.Chain()->Dofs())),
         newton_(*model.Chain()),
         armature_(VectorXd::Zero(model.Chain()->Dofs())),
         newton_rhs_(VectorXd::Zero(model.Chain()->Dofs())),
@@ -240,13 +306,15 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
     forces_[0].x = chain_->Length();
     turntable_.mount = mount_;
     turntable_.foot = model.Params().slewing.foot;
+    turntable_.inertia = inertia_;
+    turntable_.damping = damping_;
   }
 
   // The preconditioner of CVODE's Newton-Krylov iteration (docs/rfe-model.md sec. 16): the
   // chain's stiff part, its sde springs and dampers, solved exactly in O(n) by the armature
   // recursion at the state's angles; the load's rows kinematic (z_v = r_v, z_q = r_q + gamma
   // z_v). The rope, the slewing foot's and the velocity terms are the low-rank and small rest
-  // that the Krylov iterations supply.
+  // that the Krylov iterations supply; the torque variant's psi rows kinematic too.
   bool HasPreconditioner() const override { return true; }
   bool PreconditionerSetup(double /*t*/, Eigen::Ref<const VectorXd> x, double gamma) override {
     gamma_ = gamma;
@@ -255,10 +323,10 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
       armature_.segment<3>(3 * k) = gamma * joints[static_cast<size_t>(k)].damping +
                                     (gamma * gamma) * joints[static_cast<size_t>(k)].stiffness;
     }
-    return rfe::SpatialChainArmatureFactorize(*chain_, x.head(nq_), armature_, newton_);
+    return rfe::SpatialChainArmatureFactorize(*chain_, x.segment(o_, nq_), armature_, newton_);
   }
   bool PreconditionerSolve(Eigen::Ref<const VectorXd> r, Eigen::Ref<VectorXd> z) override {
-    const int n3 = nq_, half = nq_ + 3;
+    const int n3 = nq_, half = dof_, o = o_;
     const double g = gamma_;
     // Every coordinate by its kinematic rows; the chain's then by its Newton block:
     // (H + diag(a)) w = -gamma (D r_v + K (r_q + gamma r_v)), z_v = r_v + w, z_q = r_q + gamma z_v.
@@ -267,14 +335,14 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
     const std::vector<rfe::SpatialChainJoint>& joints = chain_->Joints();
     for (int k = 0; k < chain_->JointCount(); ++k) {
       const rfe::SpatialChainJoint& joint = joints[static_cast<size_t>(k)];
-      const auto r_q = r.segment<3>(3 * k);
-      const auto r_v = r.segment<3>(half + 3 * k);
+      const auto r_q = r.segment<3>(o + 3 * k);
+      const auto r_v = r.segment<3>(half + o + 3 * k);
       newton_rhs_.segment<3>(3 * k) =
           -g * (joint.damping.cwiseProduct(r_v) + joint.stiffness.cwiseProduct(r_q + g * r_v));
     }
     rfe::SpatialChainArmatureSolve(*chain_, newton_, newton_rhs_, newton_w_);
-    z.segment(half, n3) = r.segment(half, n3) + newton_w_;
-    z.head(n3) = r.head(n3) + g * z.segment(half, n3);
+    z.segment(half + o, n3) = r.segment(half + o, n3) + newton_w_;
+    z.segment(o, n3) = r.segment(o, n3) + g * z.segment(half + o, n3);
     return true;
   }
 
@@ -282,37 +350,47 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
   // The prescribed motion of body 0 (the foot piece) the slew makes (rfe::SpatialTurntable):
   // R_W0 = R_z(psi) R_luff, omega = psi' e_z, alpha = psi'' e_z, the foot point r_A = R_z(psi) A
   // with r_A' = omega x r_A and r_A'' = alpha x r_A + omega x (omega x r_A).
-  void OnNewTime() override {
+  void OnNewSlew() override {
     base_ = turntable_.BaseAt(slew_.psi, slew_.psi_dot, slew_.psi_ddot);
     rotation_ = base_.rotation * mount_.transpose();  // R_z(psi)
   }
 
   void Evaluate(double t, const Eigen::Ref<const VectorXd>& x, double* xdot, double* y,
                 double* e) override {
-    Slew(t);
-    const int n3 = nq_;
-    const auto q = x.segment(0, n3);
-    const auto v = x.segment(n3 + 3, n3);
-    const Vector3d r = x.segment<3>(n3);
-    const Vector3d rv = x.segment<3>(2 * n3 + 3);
+    Slew(t, x);
+    const int n3 = nq_, o = o_, h = dof_;
+    const auto q = x.segment(o, n3);
+    const auto v = x.segment(h + o, n3);
+    const Vector3d r = x.segment<3>(o + n3);
+    const Vector3d rv = x.segment<3>(h + o + n3);
     // The tip (the sheave) from the chain's kinematics: joint n + 1.
     rfe::SpatialChainKinematics(*chain_, base_, q, v, ws_);
     const Vector3d tip = ws_.joint[tip_index_];
     rope_.Update(r, rv, tip, ws_.joint_velocity[tip_index_]);
+    forces_[0].force = rope_.PullOnTip();
+    if (xdot != nullptr || (y != nullptr && free_)) {
+      if (free_) {
+        // The turntable a revolute root joint of the same pass (docs/rfe-model.md sec. 17).
+        slew_.psi_ddot = rfe::SpatialChainForwardDynamicsOnTurntable(
+            *chain_, ws_, turntable_, slew_.psi, slew_.psi_dot, torque_, q, v, gravity_, forces_,
+            no_tau_, qdd_);
+      } else {
+        rfe::SpatialChainForwardDynamics(*chain_, ws_, base_, q, v, gravity_, forces_, no_tau_,
+                                         qdd_);
+      }
+    }
     if (xdot != nullptr) {
-      Eigen::Map<VectorXd> xd(xdot, 2 * (n3 + 3));
-      forces_[0].force = rope_.PullOnTip();
-      rfe::SpatialChainForwardDynamics(*chain_, ws_, base_, q, v, gravity_, forces_, no_tau_,
-                                       qdd_);
-      xd.segment(0, n3) = v;
-      xd.segment<3>(n3) = rv;
-      xd.segment(n3 + 3, n3) = qdd_;
-      rope_.LoadAcceleration(xdot + 2 * n3 + 3);
+      Eigen::Map<VectorXd> xd(xdot, 2 * h);
+      WriteSlewRates(xdot);
+      xd.segment(o, n3) = v;
+      xd.segment<3>(o + n3) = rv;
+      xd.segment(h + o, n3) = qdd_;
+      rope_.LoadAcceleration(xdot + h + o + n3);
     }
     if (e != nullptr) {
       // The chain's energies recompute its kinematics: the tip above is no longer needed.
-      e[kKinetic] =
-          rope_.LoadKinetic() + rfe::SpatialChainKineticEnergy(*chain_, ws_, base_, q, v);
+      e[kKinetic] = rope_.LoadKinetic() + SlewKinetic() +
+                    rfe::SpatialChainKineticEnergy(*chain_, ws_, base_, q, v);
       e[kGravity] =
           rope_.LoadGravity() + rfe::SpatialChainGravityEnergy(*chain_, ws_, base_, q, gravity_);
       e[kRope] = rope_.Strain();
@@ -323,7 +401,27 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
       y[kDissipation] += rfe::SpatialChainDissipationPower(*chain_, v);
       // Along the upper structure's lateral direction R_z(psi) e_y, from the undeformed tip.
       y[kTipLateral] = (rotation_ * Vector3d::UnitY()).dot(tip - rotation_ * tip0_);
+      WriteSlewOutputs(free_ ? torque_ : PrescribedTorque(q, v),
+                       rfe::SpatialChainAngularMomentum(*chain_, ws_, base_, q, v).z(), y);
     }
+  }
+
+  // The torque the prescribed slew (or the brake) needs: psi'' of the free turntable is affine
+  // in the torque, psi''(M) = a + b M (b > 0, the articulated inertia's inverse), so two passes
+  // give M = (psi''_prescribed - a) / b. Outputs only.
+  double PrescribedTorque(const Eigen::Ref<const VectorXd>& q,
+                          const Eigen::Ref<const VectorXd>& v) {
+    // The second torque at the drive's scale keeps the difference well above round-off.
+    const double unit = model_->Params().slewing.max_torque;
+    const double a = rfe::SpatialChainForwardDynamicsOnTurntable(
+        *chain_, ws_, turntable_, slew_.psi, slew_.psi_dot, 0.0, q, v, gravity_, forces_, no_tau_,
+        qdd_scratch_);
+    const double b = (rfe::SpatialChainForwardDynamicsOnTurntable(
+                          *chain_, ws_, turntable_, slew_.psi, slew_.psi_dot, unit, q, v,
+                          gravity_, forces_, no_tau_, qdd_scratch_) -
+                      a) /
+                     unit;
+    return (slew_.psi_ddot - a) / b;
   }
 
   const rfe::SpatialChain* chain_;
@@ -332,7 +430,7 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
   Eigen::Matrix3d mount_;
   rfe::SpatialTurntable turntable_;  // about e_z, the foot at A
   Vector3d tip0_, gravity_;
-  VectorXd qdd_;
+  VectorXd qdd_, qdd_scratch_;
   VectorXd no_tau_;  // no extra joint torques
   rfe::SpatialPointForce forces_[1];  // the rope at the tip
   Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();  // R_z(psi)
@@ -347,8 +445,11 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
 // The modal form: the boom's m spatial modes in the turning frame {U} (modal/spatial_modes.h),
 // p'' = -(C + psi' G) p' - (Lambda + K_g + psi'' A_a + psi'^2 A_w) p - (c_g + psi'' b_a +
 // psi'^2 b_w) + J_T(p)^T F_U, the tip r_T(p) = r_T0 + T p + 1/2 [p^T G_a p] in {U}, turned by
-// R_z(psi) into the world. Small loops over m (a few modes): no Eigen temporaries, no
-// allocation.
+// R_z(psi) into the world. The psi row of the same Lagrangian (docs/telescopic-crane.md "The
+// slewing torque variant"), with c = b_a + A_a p and J(p) = J_s + I_0 - 2 b_w.p - p^T A_w p:
+// c.p'' + J(p) psi'' = M - b_s psi' + (r_T x S e_TN)_z - p'^T A_a p' + 2 psi' (b_w + A_w p).p'
+// — solved with the p rows by eliminating p'' while the torque drives, read for the torque
+// otherwise. Small loops over m (a few modes): no Eigen temporaries, no allocation.
 class TelescopicModalSystem final : public TelescopicSystemBase {
  public:
   explicit TelescopicModalSystem(const TelescopicModel& model)
@@ -361,11 +462,13 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         k_eff_(stiffness_),
         c_eff_(model.Modal()->damping),
         f_eff_(model.Modal()->gravity_load),
+        acc_(VectorXd::Zero(model.Modal()->modes.omega.size())),
+        coupling_(VectorXd::Zero(model.Modal()->modes.omega.size())),
         jacobian_(3, model.Modal()->modes.omega.size()) {}
 
  private:
-  // The modal matrices the slew sets at a new time.
-  void OnNewTime() override {
+  // The modal matrices the slew sets.
+  void OnNewSlew() override {
     cos_ = std::cos(slew_.psi);
     sin_ = std::sin(slew_.psi);
     const modal::SlewingModalBasis& b = *basis_;
@@ -383,13 +486,13 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
 
   void Evaluate(double t, const Eigen::Ref<const VectorXd>& x, double* xdot, double* y,
                 double* e) override {
-    Slew(t);
+    Slew(t, x);
     const modal::SlewingModalBasis& basis = *basis_;
-    const int m = m_modes_;
-    const double* p = x.data();
-    const double* pd = x.data() + m + 3;
-    const Vector3d r(x[m], x[m + 1], x[m + 2]);
-    const Vector3d rv(x[2 * m + 3], x[2 * m + 4], x[2 * m + 5]);
+    const int m = m_modes_, o = o_, h = dof_;
+    const double* p = x.data() + o;
+    const double* pd = x.data() + h + o;
+    const Vector3d r(x[o + m], x[o + m + 1], x[o + m + 2]);
+    const Vector3d rv(x[h + o + m], x[h + o + m + 1], x[h + o + m + 2]);
     // The tip in {U}: r_T0 + T p + 1/2 [p^T G_a p]; its Jacobian J_T = T + [(G_a p)^T].
     Vector3d tip_u = tip0_, tip_rate_u = Vector3d::Zero();
     for (int a = 0; a < 3; ++a) {
@@ -413,7 +516,26 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
     const Vector3d tip(c * tip_u.x() - s * tip_u.y(), s * tip_u.x() + c * tip_u.y(), tip_u.z());
     rope_.Update(r, rv, tip,
                  Vector3d(c * vu.x() - s * vu.y(), s * vu.x() + c * vu.y(), vu.z()));
-    if (xdot != nullptr) {
+    // The psi row's coupling c = b_a + A_a p, inertia J(p) and the rest of its right side
+    // (without M - b_s psi'), and the boom's angular momentum about z, c.p' + psi' (J(p) - J_s).
+    double inertia = inertia_ + basis.slew_inertia, rest = rope_.MomentOnTip();
+    double boom_momentum = 0.0;
+    for (int i = 0; i < m; ++i) {
+      double ap = basis.euler_load[i], awp = 0.0, aad = 0.0, awd = 0.0;
+      for (int j = 0; j < m; ++j) {
+        ap += basis.euler_stiffness(i, j) * p[j];
+        awp += basis.centrifugal_stiffness(i, j) * p[j];
+        aad += basis.euler_stiffness(i, j) * pd[j];
+        awd += basis.centrifugal_stiffness(i, j) * pd[j];
+      }
+      coupling_[i] = ap;
+      inertia -= 2.0 * basis.centrifugal_load[i] * p[i] + p[i] * awp;
+      rest += -pd[i] * aad + 2.0 * w * (basis.centrifugal_load[i] * pd[i] + p[i] * awd);
+      boom_momentum += ap * pd[i];
+    }
+    boom_momentum += w * (inertia - inertia_);
+    double torque = torque_;
+    if (xdot != nullptr || y != nullptr) {
       // The rope's pull on the tip in {U}: F_U = R^T F.
       const Vector3d pull = rope_.PullOnTip();
       const Vector3d F(c * pull.x() + s * pull.y(), -s * pull.x() + c * pull.y(), pull.z());
@@ -421,13 +543,34 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         double acc = -f_eff_[i] + jacobian_(0, i) * F.x() + jacobian_(1, i) * F.y() +
                      jacobian_(2, i) * F.z();
         for (int j = 0; j < m; ++j) acc -= k_eff_(i, j) * p[j] + c_eff_(i, j) * pd[j];
-        xdot[i] = pd[i];
-        xdot[m + 3 + i] = acc;
+        acc_[i] = acc;  // p'' at psi'' = slew_.psi_ddot (0 while free)
       }
-      xdot[m] = rv.x();
-      xdot[m + 1] = rv.y();
-      xdot[m + 2] = rv.z();
-      rope_.LoadAcceleration(xdot + 2 * m + 3);
+      const double drive = -damping_ * w + rest;  // the psi row's right side but M
+      if (free_) {
+        // p'' = acc - c psi'', c.p'' + J psi'' = M + drive: psi'' by the Schur complement.
+        double c_acc = 0.0, c_c = 0.0;
+        for (int i = 0; i < m; ++i) {
+          c_acc += coupling_[i] * acc_[i];
+          c_c += coupling_[i] * coupling_[i];
+        }
+        slew_.psi_ddot = (torque_ + drive - c_acc) / (inertia - c_c);
+        for (int i = 0; i < m; ++i) acc_[i] -= coupling_[i] * slew_.psi_ddot;
+      } else {
+        double c_acc = 0.0;
+        for (int i = 0; i < m; ++i) c_acc += coupling_[i] * acc_[i];
+        torque = c_acc + inertia * slew_.psi_ddot - drive;
+      }
+    }
+    if (xdot != nullptr) {
+      WriteSlewRates(xdot);
+      for (int i = 0; i < m; ++i) {
+        xdot[o + i] = pd[i];
+        xdot[h + o + i] = acc_[i];
+      }
+      xdot[o + m] = rv.x();
+      xdot[o + m + 1] = rv.y();
+      xdot[o + m + 2] = rv.z();
+      rope_.LoadAcceleration(xdot + h + o + m);
     }
     if (e != nullptr) {
       // The boom's Lagrangian (modal/spatial_modes.h): T = 1/2 p'.p' + psi' p'.(b_a + A_a p)
@@ -447,7 +590,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         gravity += basis.gravity_load[i] * p[i] + 0.5 * p[i] * kg;
         elastic += 0.5 * basis.stiffness(i, i) * p[i] * p[i];
       }
-      e[kKinetic] = rope_.LoadKinetic() + kinetic;
+      e[kKinetic] = rope_.LoadKinetic() + SlewKinetic() + kinetic;
       e[kGravity] = rope_.LoadGravity() + gravity;
       e[kRope] = rope_.Strain();
       e[kBoomElastic] = elastic;
@@ -459,6 +602,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
       }
       // Along {U}'s lateral direction e_y, from the undeformed tip.
       y[kTipLateral] = tip_u.y() - undeformed_tip_.y();
+      WriteSlewOutputs(torque, boom_momentum, y);
     }
   }
 
@@ -471,6 +615,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
   Eigen::MatrixXd k_eff_, c_eff_;
   VectorXd f_eff_;
   double cos_ = 1.0, sin_ = 0.0;
+  VectorXd acc_, coupling_;    // p'' and c = b_a + A_a p (m), scratch
   Eigen::Matrix3Xd jacobian_;  // J_T(p) (3 x m), scratch
 };
 

@@ -141,6 +141,85 @@ TEST(TelescopicFull, WholeCraneEnergyIsConservedOrDissipatedWithoutASlew) {
   }
 }
 
+// Records the whole crane's balances after every step: the total energy against E(0) + the work
+// of M psi' - dissipation, and L_z against L_z(0) + the impulse of M - b_s psi' (the only moments
+// about the vertical axis with c_a = 0), both integrals by the trapezoid rule over the steps.
+class BalanceObserver final : public rfe::IntegrationObserver {
+ public:
+  BalanceObserver(System* system, int outputs, double damping)
+      : system_(system), e_(static_cast<int>(kEnergyCount)), y_(outputs), b_(damping) {}
+  bool OnStep(double t, Eigen::Ref<const Eigen::VectorXd> x, std::int64_t step,
+              const rfe::DenseOutput* /*dense*/) override {
+    system_->Energies(t, x, e_);
+    system_->Outputs(t, x, y_);
+    const double power = y_[kSlewPower] - y_[kDissipation];
+    const double moment = y_[kSlewTorque] - b_ * y_[kPsiDot];
+    if (step > 0) {
+      work_ += 0.5 * (t - t_) * (power + power_);
+      impulse_ += 0.5 * (t - t_) * (moment + moment_);
+      drive_work_ += 0.5 * (t - t_) * (y_[kSlewPower] + drive_power_);
+    } else {
+      e0_ = e_.sum();
+      l0_ = y_[kAngularMomentum];
+    }
+    t_ = t;
+    power_ = power;
+    moment_ = moment;
+    drive_power_ = y_[kSlewPower];
+    energy_error_ = std::max(energy_error_, std::abs(e_.sum() - e0_ - work_));
+    momentum_error_ = std::max(momentum_error_, std::abs(y_[kAngularMomentum] - l0_ - impulse_));
+    largest_momentum_ = std::max(largest_momentum_, std::abs(y_[kAngularMomentum]));
+    return true;
+  }
+  double energy_error_ = 0.0, momentum_error_ = 0.0, largest_momentum_ = 0.0, drive_work_ = 0.0;
+
+ private:
+  System* system_;
+  Eigen::VectorXd e_, y_;
+  double b_, t_ = 0.0, power_ = 0.0, moment_ = 0.0, drive_power_ = 0.0, work_ = 0.0,
+               impulse_ = 0.0, e0_ = 0.0, l0_ = 0.0;
+};
+
+// The full form's slew (4 s of the naive drive, every damping on but the air's) in both variants:
+// the torque variant's psi'' from the chain on the free turntable, the acceleration variant's
+// slewing_torque from two free-turntable passes. Energy and L_z balance the drive. CVODE at rtol
+// 1e-8 with steps of at most 1 ms: 1e-5 of the drive's work and of the largest |L_z| (measured:
+// torque 1.5e-7 and 4.5e-9, acceleration 7.5e-8 and 1.4e-7).
+TEST(TelescopicFull, SlewBalancesTheDrivesEnergyAndAngularMomentumInBothVariants) {
+  TelescopicParams p;
+  p.slewing.damping = 2e4;
+  const TelescopicCrane crane{p};
+  for (const char* variant : {"torque", "acceleration"}) {
+    ModelOptions options = FormOptions(BoomForm::kFull);
+    options.variant = variant;
+    const auto model = crane.Build(options);
+    const DriveProblem problem = crane.DefaultProblem(*model);
+    const std::vector<optim::DriveFunction> drives =
+        problem.parameterisation.Build(problem.initial_decision);
+    const auto system = model->MakeSystem();
+    system->SetDrives(drives);
+    Eigen::VectorXd x = model->InitialState();
+    rfe::CvodeOptions o;
+    o.rtol = 1e-8;
+    o.atol = 1e-9;
+    o.max_step = 1e-3;
+    o.linear_solver = rfe::CvodeLinearSolver::kKrylov;
+    rfe::CvodeIntegrator cvode(o);
+    BalanceObserver observer(system.get(), static_cast<int>(model->Outputs().size()),
+                             p.slewing.damping);
+    const rfe::IntegrationSummary summary = cvode.Integrate(*system, 0.0, 4.0, x, &observer);
+    ASSERT_EQ(summary.termination, rfe::IntegrationTermination::kSuccess) << summary.message;
+    std::cout << "[ measured ] " << variant << ": energy residual "
+              << observer.energy_error_ / observer.drive_work_ << " of the drive's work "
+              << observer.drive_work_ << " J, L_z residual "
+              << observer.momentum_error_ / observer.largest_momentum_ << " of "
+              << observer.largest_momentum_ << " N m s, " << summary.steps << " steps\n";
+    EXPECT_GT(observer.drive_work_, 1e3);
+    EXPECT_LT(observer.energy_error_, 1e-5 * observer.drive_work_);
+    EXPECT_LT(observer.momentum_error_, 1e-5 * observer.largest_momentum_);
+  }
+}
+
 // One 27 s run of the naive trapezoid on the default full form (n = 30, 186 states): its wall
 // time is a number for docs/telescopic-crane.md, not an assertion; the run must succeed and stay
 // near the rigid form's sway (the boom's elasticity changes it by a few per cent, measured), and
