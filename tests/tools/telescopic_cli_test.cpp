@@ -1,6 +1,7 @@
 // The telescopic crane through the command line (docs/telescopic-crane.md): its spatial modes by
 // plane against an independent beam model, its forms, and a simulation's summary.
 #include <fstream>
+#include <numbers>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -55,6 +56,31 @@ TEST(TelescopicCli, SimulateRunsOnTheModalFormByDefaultAndChecksTheModes) {
                               std::string(::testing::TempDir()) + "telescopic_modal'");
   EXPECT_EQ(many.exit_code, 2) << many.output;
   EXPECT_THAT(many.output, HasSubstr("at most 3 n = 90"));
+}
+
+// --variant torque (docs/telescopic-crane.md, "The slewing torque variant"): the naive torque
+// trapezoid on the rigid boom ends at psi_T at rest (its Newton solve), the trajectory carries the
+// torque; an unknown variant is a usage error naming both.
+TEST(TelescopicCli, SimulateTakesTheTorqueVariant) {
+  const std::string out = std::string(::testing::TempDir()) + "telescopic_torque";
+  const auto r = RunRfekit("simulate '" + kExample +
+                           "' --variant torque --boom rigid --quiet --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(out + "/summary.json");
+  ASSERT_TRUE(in) << out;
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["variant"], "torque");
+  EXPECT_EQ(summary["feasible"], true);
+  EXPECT_NEAR(summary["final_angle"].get<double>(), std::numbers::pi / 2.0, 1e-8);
+  EXPECT_NEAR(summary["final_rate"].get<double>(), 0.0, 1e-8);
+  std::ifstream csv(out + "/trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("slewing_torque"));
+  const auto bad =
+      RunRfekit("simulate '" + kExample + "' --variant force --quiet --out '" + out + "_bad'");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("must be acceleration or torque"));
 }
 
 }  // namespace

@@ -57,6 +57,46 @@ TEST(TelescopicStudy, DefaultStudyCutsTheResidualSwayAndTheFullModelConfirmsIt) 
   EXPECT_NEAR(m.optimal.result.MetricOr("final_rate"), 0.0, 1e-12);
 }
 
+// The slewing-torque variant's study (docs/telescopic-crane.md, "The slewing torque variant"):
+// from the naive torque trapezoid (which meets the end conditions on the rigid crane, not on the
+// elastic one: infeasible there), the optimiser on m = 3 must reach a feasible drive with at most
+// 10 % of the naive sway that the full form confirms — feasible (the end conditions within their
+// tolerances there too, with the margins on the reduced model), the agreement check passed
+// (measured: 4.70 m -> 0.00069 m on m = 3, 0.0017 m on full-30, 593 evaluations).
+TEST(TelescopicStudy, TorqueVariantReachesTheTargetWithoutSwayOnTheFullModelToo) {
+  const io::LoadedModel file =
+      io::LoadModel(std::string(RFEKIT_SOURCE_DIR) + "/examples/telescopic.toml");
+  const auto& crane = dynamic_cast<const crane::telescopic::TelescopicCrane&>(*file.crane);
+  study::StudyOptions options;
+  options.variant = "torque";
+  options.threads = 2;
+  options.optimise_rigid_too = false;
+  study::StudySummary summary;
+  study::Solve(options, study::Study{file.crane.get(), std::nullopt}, &summary);
+  ASSERT_TRUE(summary.ok) << summary.message;
+  const study::CaseResult& m = summary.main;
+  EXPECT_EQ(m.optimal.model, "modal-3");
+  EXPECT_NEAR(m.initial.result.objective, 4.70, 0.01);
+  EXPECT_FALSE(m.initial.result.feasible);
+  EXPECT_LE(m.optimal.result.objective, 0.10 * m.initial.result.objective);
+  EXPECT_TRUE(m.optimal.result.feasible);
+  ASSERT_TRUE(m.verification.result.ok) << m.verification.result.integration.message;
+  EXPECT_TRUE(m.verification.result.feasible);
+  EXPECT_LE(m.verification.result.objective, 0.10 * m.initial.result.objective);
+  EXPECT_LE(m.agreement, 0.05);
+  EXPECT_TRUE(summary.failed_checks.empty()) << summary.failed_checks[0].message;
+  const crane::telescopic::SlewingParams& s = crane.Params().slewing;
+  EXPECT_NEAR(m.verification.result.MetricOr("final_angle"), s.target, s.angle_tolerance);
+  EXPECT_LE(std::abs(m.verification.result.MetricOr("final_rate")), s.rate_tolerance);
+  EXPECT_LE(m.verification.result.MetricOr("max_torque"), s.max_torque);
+  std::cout << "[ measured ] torque variant: naive " << m.initial.result.objective
+            << " m, optimum " << m.optimal.result.objective << " m on m = 3, replayed "
+            << m.verification.result.objective << " m on full-30 (psi(T) - psi_T "
+            << m.verification.result.MetricOr("final_angle") - s.target << " rad, psi'(T) "
+            << m.verification.result.MetricOr("final_rate") << " rad/s), "
+            << m.optimisation.total_evaluations << " evaluations, " << m.wall_seconds << " s\n";
+}
+
 TEST(TelescopicStudy, TheAgreementCheckCatchesTheRigidOptimumOnTheElasticBoom) {
   const io::LoadedModel file =
       io::LoadModel(std::string(RFEKIT_SOURCE_DIR) + "/examples/telescopic.toml");
