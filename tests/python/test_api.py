@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import rfekit
-from conftest import ONSHORE, read_json, run_cli
+from conftest import ONSHORE, SOURCE_DIR, read_json, run_cli
 
 
 def without_wall_times(value):
@@ -64,6 +64,19 @@ def test_simulate_equals_the_cli(tmp_path, options):
     for name in table:
         if name != "t":
             np.testing.assert_array_equal(run.channels[name], table[name], err_msg=name)
+
+
+def test_telescopic_torque_variant_equals_the_cli(tmp_path):
+    telescopic = SOURCE_DIR / "examples" / "telescopic.toml"
+    run_cli("simulate", telescopic, "--variant", "torque", "--boom", "rigid", "--quiet", "--out",
+            tmp_path)
+    cli = read_json(tmp_path / "summary.json")
+    run = rfekit.simulate(rfekit.load_model(telescopic), variant="torque", boom="rigid")
+    assert run.ok and run.summary["variant"] == "torque"
+    assert run.objective == cli["objective"]
+    assert run.metrics["final_angle"] == pytest.approx(np.pi / 2, abs=1e-8)
+    np.testing.assert_array_equal(run.channels["slewing_torque"],
+                                  trajectory_csv(tmp_path / "trajectory.csv")["slewing_torque"])
 
 
 def test_simulate_arrays_have_the_documented_shapes_and_units():
