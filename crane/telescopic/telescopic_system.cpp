@@ -518,9 +518,12 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
                  Vector3d(c * vu.x() - s * vu.y(), s * vu.x() + c * vu.y(), vu.z()));
     // The psi row's coupling c = b_a + A_a p, inertia J(p) and the rest of its right side
     // (without M - b_s psi'), and the boom's angular momentum about z, c.p' + psi' (J(p) - J_s).
+    // Only while the torque drives (the psi row is solved) or for the outputs (the torque and
+    // L_z): the acceleration variant's right-hand side does without.
     double inertia = inertia_ + basis.slew_inertia, rest = rope_.MomentOnTip();
     double boom_momentum = 0.0;
-    for (int i = 0; i < m; ++i) {
+    const bool psi_row = free_ || y != nullptr;
+    for (int i = 0; psi_row && i < m; ++i) {
       double ap = basis.euler_load[i], awp = 0.0, aad = 0.0, awd = 0.0;
       for (int j = 0; j < m; ++j) {
         ap += basis.euler_stiffness(i, j) * p[j];
@@ -555,7 +558,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         }
         slew_.psi_ddot = (torque_ + drive - c_acc) / (inertia - c_c);
         for (int i = 0; i < m; ++i) acc_[i] -= coupling_[i] * slew_.psi_ddot;
-      } else {
+      } else if (psi_row) {
         double c_acc = 0.0;
         for (int i = 0; i < m; ++i) c_acc += coupling_[i] * acc_[i];
         torque = c_acc + inertia * slew_.psi_ddot - drive;

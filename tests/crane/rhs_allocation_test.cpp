@@ -134,41 +134,45 @@ TEST(CraneAllocation, FullBoomWithModalDampingAllocatesNothing) {
   EXPECT_TRUE(xdot.allFinite());
 }
 
-// The telescopic crane (every form it has): the right-hand side, outputs, energies and a second
-// whole run allocate nothing.
+// The telescopic crane (every form and variant it has): the right-hand side, outputs, energies
+// and a second whole run allocate nothing (the torque variant's full form: the free turntable's
+// pass and the two passes of the acceleration variant's torque output included).
 TEST(CraneAllocation, TelescopicCraneAllocatesNothing) {
 #ifdef RFEKIT_NO_MALLOC_HOOK
   GTEST_SKIP() << "malloc is interposed by the sanitizer";
 #endif
   const telescopic::TelescopicCrane crane{telescopic::TelescopicParams()};
-  for (const BoomForm form : crane.Forms()) {
-    SCOPED_TRACE(ToString(form));
-    ModelOptions o;
-    o.form = form;
-    const auto model = crane.Build(o);
-    const DriveProblem problem = crane.Problem(*model);
-    const std::vector<optim::DriveFunction> drives =
-        problem.parameterisation.Build(problem.initial_decision);
-    auto system = model->MakeSystem();
-    system->SetDrives(drives);
-    const Eigen::VectorXd x = model->RepresentativeState();
-    Eigen::VectorXd xdot(x.size()), y(model->Outputs().size()), e(model->Energies().size());
-    EXPECT_EQ(Allocations([&] {
-                for (int k = 0; k < 100; ++k) {
-                  system->Derivative(1.0 + 1e-3 * k, x, xdot);
-                  system->Outputs(1.0, x, y);
-                  system->Energies(1.0, x, e);
-                }
-              }),
-              0);
-    if (form != BoomForm::kRigid) continue;  // CVODE's own setup allocates per run
-    Simulator simulator(*model, problem.criteria);
-    SimulationOptions options;
-    options.t_end = 1.0;
-    SimulationResult result;
-    simulator.Run(drives, options, nullptr, &result);
-    ASSERT_TRUE(result.ok) << result.BriefReport();
-    EXPECT_EQ(Allocations([&] { simulator.Run(drives, options, nullptr, &result); }), 0);
+  for (const std::string& variant : crane.Variants()) {
+    for (const BoomForm form : crane.Forms()) {
+      SCOPED_TRACE(std::string(ToString(form)) + ", " + variant);
+      ModelOptions o;
+      o.form = form;
+      o.variant = variant;
+      const auto model = crane.Build(o);
+      const DriveProblem problem = crane.Problem(*model);
+      const std::vector<optim::DriveFunction> drives =
+          problem.parameterisation.Build(problem.initial_decision);
+      auto system = model->MakeSystem();
+      system->SetDrives(drives);
+      const Eigen::VectorXd x = model->RepresentativeState();
+      Eigen::VectorXd xdot(x.size()), y(model->Outputs().size()), e(model->Energies().size());
+      EXPECT_EQ(Allocations([&] {
+                  for (int k = 0; k < 100; ++k) {
+                    system->Derivative(1.0 + 1e-3 * k, x, xdot);
+                    system->Outputs(1.0, x, y);
+                    system->Energies(1.0, x, e);
+                  }
+                }),
+                0);
+      if (form != BoomForm::kRigid) continue;  // CVODE's own setup allocates per run
+      Simulator simulator(*model, problem.criteria);
+      SimulationOptions options;
+      options.t_end = 1.0;
+      SimulationResult result;
+      simulator.Run(drives, options, nullptr, &result);
+      ASSERT_TRUE(result.ok) << result.BriefReport();
+      EXPECT_EQ(Allocations([&] { simulator.Run(drives, options, nullptr, &result); }), 0);
+    }
   }
 }
 
