@@ -1,9 +1,10 @@
 // Timing of the telescopic crane (docs/benchmarks.md, docs/telescopic-crane.md): building the
 // modal form (the spatial modes and the slewing-frame constants from the chain), one
 // right-hand-side evaluation and one 27 s simulation of the naive trapezoid (slew 12 s, residual
-// sway observed 15 s), for the rigid boom and m = 3 and 6 spatial modes (RK4 at 1 ms). Target
-// (issue 12): the modal m = 3 form's 27 s simulation within 15 ms. The full form's 27 s run
-// (CVODE BDF, about a minute) is timed by tests/crane/telescopic_full_slow_test.cpp.
+// sway observed 15 s), for the rigid boom and m = 3 and 6 spatial modes (RK4 at 1 ms); the
+// second argument 1 is the slewing-torque variant (its naive torque trapezoid). Target (issue
+// 12): the modal m = 3 form's 27 s simulation within 15 ms. The full form's 27 s run (CVODE BDF)
+// is timed by `rfekit bench`.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -23,10 +24,11 @@ using rfekit::crane::ModelOptions;
 using rfekit::crane::telescopic::TelescopicCrane;
 using rfekit::crane::telescopic::TelescopicParams;
 
-ModelOptions FormFor(int modes) {  // 0: the rigid boom
+ModelOptions FormFor(int modes, int torque = 0) {  // modes 0: the rigid boom
   ModelOptions o;
   o.form = modes == 0 ? BoomForm::kRigid : BoomForm::kModal;
   o.modes = modes;
+  o.variant = torque != 0 ? "torque" : "acceleration";
   return o;
 }
 
@@ -41,7 +43,8 @@ BENCHMARK(BM_TelescopicModalBuild)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond
 
 void BM_TelescopicRhs(benchmark::State& state) {
   const TelescopicCrane crane{TelescopicParams{}};
-  const auto model = crane.Build(FormFor(static_cast<int>(state.range(0))));
+  const auto model =
+      crane.Build(FormFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
   const auto problem = crane.Problem(*model);
   const auto drives = problem.parameterisation.Build(problem.initial_decision);
   auto system = model->MakeSystem();
@@ -56,11 +59,14 @@ void BM_TelescopicRhs(benchmark::State& state) {
   }
   state.counters["dof"] = model->Dof();
 }
-BENCHMARK(BM_TelescopicRhs)->Arg(0)->Arg(3)->Arg(6)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_TelescopicRhs)
+    ->ArgsProduct({{0, 3, 6}, {0, 1}})
+    ->Unit(benchmark::kNanosecond);
 
 void BM_TelescopicSimulation(benchmark::State& state) {
   const TelescopicCrane crane{TelescopicParams{}};
-  const auto model = crane.Build(FormFor(static_cast<int>(state.range(0))));
+  const auto model =
+      crane.Build(FormFor(static_cast<int>(state.range(0)), static_cast<int>(state.range(1))));
   const auto problem = crane.Problem(*model);
   rfekit::crane::Simulator sim(*model, problem.criteria);
   const auto drives = problem.parameterisation.Build(problem.initial_decision);
@@ -73,7 +79,9 @@ void BM_TelescopicSimulation(benchmark::State& state) {
   state.counters["dof"] = model->Dof();
   state.counters["steps"] = static_cast<double>(r.steps);
 }
-BENCHMARK(BM_TelescopicSimulation)->Arg(0)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TelescopicSimulation)
+    ->ArgsProduct({{0, 3, 6}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

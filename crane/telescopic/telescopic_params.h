@@ -34,7 +34,7 @@ struct SlewingParams {
   // prescribed slew needs.
   double max_torque = 4.0e5;              // N m, |M| limit
   double angle_tolerance = 0.1 * kDegree;  // rad, on psi(T)
-  double rate_tolerance = 1e-3;           // rad/s, on psi'(T)
+  double rate_tolerance = 1e-4;           // rad/s, on psi'(T)
 };
 
 // The hoist rope: one fall from the tip sheave T to the load, drum held while slewing.
