@@ -14,6 +14,7 @@
 
 #include "crane/parameter_table.h"
 #include "crane/static_solve.h"
+#include "rfe/beam_profile.h"
 
 namespace rfekit::crane::telescopic {
 namespace {
@@ -207,22 +208,35 @@ TelescopicModel::TelescopicModel(const TelescopicParams& params, const ModelOpti
 }
 
 void TelescopicModel::ComputeBoomSlewInertia() {
-  // L_z of the undeformed chain turning at psi' = 1 about z: I_b (the chain's own bodies, with
-  // their rotary inertia; the modal form's I_0 is the same number from its constants).
-  std::shared_ptr<const rfe::SpatialChain> chain = chain_;
-  if (chain == nullptr) {
-    rfe::BeamSpec spec = params_.boom;
-    if (options_.elements > 0) spec.elements = options_.elements;
-    chain = std::make_shared<const rfe::SpatialChain>(
-        rfe::SpatialChainOf(rfe::SpatialRfeModel::Build(spec)));
+  // The line integral of the undeformed boom's masses about the slewing axis z: the point at s
+  // along the axis from the foot A is at radius^2 (x_A + s cos(theta))^2 + y_A^2; each section's
+  // mass per length (summed in the overlaps: each section integrates its own), the polar rotary
+  // inertia rho J_0 about the boom axis, which makes sin^2(theta) of it about z, and the point
+  // masses with their own (isotropic) inertia. The rfe chain carries exactly these (the bodies'
+  // distributed mass and inertia), so its L_z at psi' = 1 is the same number at any division
+  // (tests/crane/telescopic_torque_test.cpp); the rigid form needs no chain and no spatial
+  // stiffness for it: without EI_lateral, EI stands in for it in the steel estimate of rho J_0.
+  const double c = std::cos(params_.slewing.luffing_angle);
+  const double sin2 = 1.0 - c * c;
+  const double a = params_.slewing.foot.x(), b2 = params_.slewing.foot.y() * params_.slewing.foot.y();
+  const auto radius2_integral = [&](double s0, double s1) {
+    return (a * a + b2) * (s1 - s0) + a * c * (s1 * s1 - s0 * s0) +
+           c * c * (s1 * s1 * s1 - s0 * s0 * s0) / 3.0;
+  };
+  double inertia = 0.0, end = 0.0;
+  for (const rfe::BeamSection& section : params_.boom.sections) {
+    const double start = end - section.overlap;
+    end = start + section.length;
+    inertia += section.mass_per_length * radius2_integral(start, end);
+    const double polar = rfe::PolarInertiaPerLength(section).value_or(
+        rfe::kSteelDensity / rfe::kSteelModulus * 2.0 * section.EI);
+    inertia += sin2 * polar * section.length;
   }
-  rfe::SpatialTurntable turntable;
-  turntable.mount = LuffingRotation(params_);
-  turntable.foot = params_.slewing.foot;
-  rfe::SpatialChainWorkspace ws(*chain);
-  const VectorXd zero = VectorXd::Zero(chain->Dofs());
-  boom_slew_inertia_ =
-      rfe::SpatialChainAngularMomentum(*chain, ws, turntable.BaseAt(0.0, 1.0, 0.0), zero, zero).z();
+  for (const rfe::PointMass& pm : params_.boom.point_masses) {
+    const double r = a + pm.position * c;
+    inertia += pm.mass * (r * r + b2) + pm.inertia;
+  }
+  boom_slew_inertia_ = inertia;
 }
 
 void TelescopicModel::BuildFullBoom() {

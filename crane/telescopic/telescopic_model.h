@@ -97,8 +97,8 @@ class TelescopicModel final : public CraneModel {
   // The torque variant: psi is the state's first coordinate (1 slewing dof), else 0.
   bool TorqueDriven() const { return torque_driven_; }
   int SlewDofs() const { return torque_driven_ ? 1 : 0; }
-  // kg m^2: the undeformed boom's moment of inertia about the slewing axis (its rfe chain at
-  // q = 0, the division of the form), I_b.
+  // kg m^2: the undeformed boom's moment of inertia about the slewing axis, I_b (the line integral
+  // of its masses; the rfe chain's at q = 0 is the same at any division).
   double BoomSlewInertia() const { return boom_slew_inertia_; }
   double RopeStiffness() const { return rope_stiffness_; }  // N/m, k_r = EA / l_u
   double StaticStretch() const;                             // m, m_N g / k_r
@@ -128,7 +128,7 @@ class TelescopicModel final : public CraneModel {
  private:
   void BuildFullBoom();   // the full form: beam, chain, static deflection, tip at rest
   void BuildModalBoom();  // the modal form: beam, chain, modes, constants, static p, tip at rest
-  void ComputeBoomSlewInertia();  // I_b from the form's chain (the rigid form builds one for it)
+  void ComputeBoomSlewInertia();  // I_b
 
   TelescopicParams params_;
   ModelOptions options_;

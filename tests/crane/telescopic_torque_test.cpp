@@ -18,6 +18,8 @@
 #include "optim/drive_function.h"
 #include "rfe/integrator.h"
 #include "rfe/rk4_integrator.h"
+#include "rfe/spatial_chain.h"
+#include "rfe/spatial_rfe_model.h"
 
 namespace rfekit::crane::telescopic {
 namespace {
@@ -113,17 +115,18 @@ TEST(TelescopicTorque, PutsPsiFirstInTheStateAndDrivesByTheTorque) {
   EXPECT_THROW(crane.Build(Options(BoomForm::kRigid, "force")), std::invalid_argument);
 }
 
-// I_b of the chain against the boom's line integral: the sections' mass per length (summed in
-// the overlaps) at radius x_A + s cos(theta), the 300 kg head at the tip, and the sections' polar
-// rotary inertia rho J_0 (steel's estimate (rho / E)(EI + EI_lateral) per length, rfe/beam.h)
-// about the boom axis, which makes sin(theta) with the vertical. The rfe bodies carry their
-// segments' distributed mass and inertia exactly, so the sum is the integral at every division:
-// 1e-12 (measured 7e-16; without the polar term the two differ by 0.2 % at every n).
-TEST(TelescopicTorque, BoomSlewInertiaIsTheBoomsLineIntegral) {
-  const TelescopicParams p;
-  const auto model = TelescopicCrane(p).Build(Options(BoomForm::kRigid));
+// I_b (the model's line integral of the boom's masses) against the rfe chain's L_z turning at
+// psi' = 1 about z (an independent route: the bodies' masses, centres and inertia tensors from
+// rfe::SpatialRfeModel, the spatial kinematics), at n = 15, 30 and 120, with a foot off the
+// x axis and a head with its own inertia; and against this test's own integral at the defaults:
+// the sections' mass per length (summed in the overlaps), the head, and the polar rotary inertia
+// rho J_0 (steel's (rho / E)(EI + EI_lateral) per length, rfe/beam.h) about the boom axis, which
+// makes sin(theta) with the vertical. The chain carries the segments' distributed mass and
+// inertia exactly, so they agree at every division: 1e-12 (measured 7e-16; without the polar
+// term the two differ by 0.2 % at every n). The modal basis's I_0 is the chain's too.
+TEST(TelescopicTorque, BoomSlewInertiaIsTheChainsAndTheLineIntegral) {
+  TelescopicParams p;
   const double c = std::cos(p.slewing.luffing_angle), a = p.slewing.foot.x();
-  // (a + s c)^2 integrated over [s0, s1] for a uniform mass per length mu.
   const auto segment = [&](double mu, double s0, double s1) {
     const auto cube = [&](double s) { return std::pow(a + s * c, 3) / (3.0 * c); };
     return mu * (cube(s1) - cube(s0));
@@ -138,15 +141,47 @@ TEST(TelescopicTorque, BoomSlewInertiaIsTheBoomsLineIntegral) {
     start += s.length;
   }
   expected += 300.0 * std::pow(a + 30.0 * c, 2);
-  const double actual = dynamic_cast<const TelescopicModel&>(*model).BoomSlewInertia();
+  const double actual = TelescopicModel(p, Options(BoomForm::kRigid)).BoomSlewInertia();
   std::cout << "[ measured ] I_b " << actual << " kg m^2, line integral " << expected
             << ", relative " << (actual - expected) / expected << "\n";
   EXPECT_NEAR(actual, expected, 1e-12 * expected);
-  for (const int n : {15, 120}) {
-    ModelOptions o = Options(BoomForm::kRigid);
-    o.elements = n;
-    EXPECT_NEAR(TelescopicModel(p, o).BoomSlewInertia(), expected, 1e-12 * expected) << n;
+
+  p.slewing.foot.y() = 0.7;              // m
+  p.boom.point_masses.front().inertia = 80.0;  // kg m^2
+  for (const int n : {15, 30, 120}) {
+    p.boom.elements = n;
+    const TelescopicModel modal(p, Options(BoomForm::kModal));
+    const rfe::SpatialChain chain = rfe::SpatialChainOf(rfe::SpatialRfeModel::Build(p.boom));
+    rfe::SpatialTurntable turntable;
+    turntable.mount = LuffingRotation(p);
+    turntable.foot = p.slewing.foot;
+    rfe::SpatialChainWorkspace ws(chain);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(chain.Dofs());
+    const double lz =
+        rfe::SpatialChainAngularMomentum(chain, ws, turntable.BaseAt(0.0, 1.0, 0.0), zero, zero).z();
+    EXPECT_NEAR(modal.BoomSlewInertia(), lz, 1e-12 * lz) << n;
+    EXPECT_NEAR(modal.Modal()->slew_inertia, lz, 1e-12 * lz) << n;
   }
+}
+
+// The rigid form needs the boom's masses (I_b), not its spatial stiffnesses: a boom without
+// EI_lateral and GJ builds on the rigid form in both variants (EI stands in for the polar rotary
+// inertia's steel estimate: I_b within 0.1 % of the default boom's), not on the modal form.
+TEST(TelescopicTorque, RigidFormNeedsNoSpatialStiffness) {
+  TelescopicParams p;
+  for (rfe::BeamSection& s : p.boom.sections) {
+    s.EI_lateral.reset();
+    s.GJ.reset();
+  }
+  const TelescopicCrane crane{p};
+  const auto reference = TelescopicCrane(TelescopicParams{}).Build(Options(BoomForm::kRigid));
+  for (const char* variant : {"acceleration", "torque"}) {
+    const auto model = crane.Build(Options(BoomForm::kRigid, variant));
+    EXPECT_NEAR(dynamic_cast<const TelescopicModel&>(*model).BoomSlewInertia(),
+                dynamic_cast<const TelescopicModel&>(*reference).BoomSlewInertia(),
+                1e-3 * dynamic_cast<const TelescopicModel&>(*reference).BoomSlewInertia());
+  }
+  EXPECT_THROW(crane.Build(Options(BoomForm::kModal)), std::invalid_argument);
 }
 
 // An independent rigid crane written here: (J_s + I_b) psi'' = M - b_s psi' + (r_T x S e)_z for
