@@ -312,7 +312,9 @@ TEST(TelescopicTorque, AngularMomentumAboutTheSlewingAxisBalancesTheDrive) {
                 << ": largest |L_z - reference| " << observer.largest_error_ << " N m s of "
                 << observer.largest_ << "\n";
       EXPECT_LT(observer.largest_error_, 1e-7 * observer.largest_);
-      if (!driven) EXPECT_GT(std::abs(x[0]), 0.1);  // it did turn
+      if (!driven) {
+        EXPECT_GT(std::abs(x[0]), 0.1);  // it did turn
+      }
     }
   }
 }
