@@ -245,16 +245,14 @@ int BoomModel::Modes() const { return DeformationCount(); }
 
 std::unique_ptr<PlanarBoomBody> MakePlanarBoomBody(const BoomModel& model, double gravity) {
   if (model.form == BoomForm::kFull) return std::make_unique<FullBoom>(model, gravity);
-  switch (model.basis.modes) {
-    case 0: return std::make_unique<ReducedBoom<0>>(model, gravity);
-    case 1: return std::make_unique<ReducedBoom<1>>(model, gravity);
-    case 2: return std::make_unique<ReducedBoom<2>>(model, gravity);
-    case 3: return std::make_unique<ReducedBoom<3>>(model, gravity);
-    case 4: return std::make_unique<ReducedBoom<4>>(model, gravity);
-    case 5: return std::make_unique<ReducedBoom<5>>(model, gravity);
-    case 6: return std::make_unique<ReducedBoom<6>>(model, gravity);
-    default: return std::make_unique<ReducedBoom<Eigen::Dynamic>>(model, gravity);
-  }
+  return WithFixedModes(
+      model.basis.modes,
+      [&]<int M>() -> std::unique_ptr<PlanarBoomBody> {
+        return std::make_unique<ReducedBoom<M>>(model, gravity);
+      },
+      [&]() -> std::unique_ptr<PlanarBoomBody> {
+        return std::make_unique<ReducedBoom<Eigen::Dynamic>>(model, gravity);
+      });
 }
 
 BoomNewtonPreconditioner::BoomNewtonPreconditioner(int coordinates, int deformation,

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -182,5 +183,20 @@ class ReducedBoom final : public PlanarBoomBody {
   Vector2d dT_dtheta_ = Vector2d::Zero(), e_n_ = Vector2d::Zero();
   GridSinCos sincos_;
 };
+
+// The largest mode count with a fixed-size ReducedBoom<M>; more modes run on ReducedBoom<Dynamic>.
+inline constexpr int kMaxFixedModes = 6;
+
+// Calls `fixed.template operator()<M>()` with M = `modes` as a compile-time constant when
+// 0 <= modes <= kMaxFixedModes, else `other()`, and returns what it returns: the one place that
+// turns a model's mode count into ReducedBoom<M> (a crane's MakeSystem, MakePlanarBoomBody).
+template <class Fixed, class Other>
+auto WithFixedModes(int modes, Fixed&& fixed, Other&& other) {
+  return [&]<int... M>(std::integer_sequence<int, M...>) {
+    decltype(other()) result{};
+    const bool found = ((modes == M && (result = fixed.template operator()<M>(), true)) || ...);
+    return found ? std::move(result) : other();
+  }(std::make_integer_sequence<int, kMaxFixedModes + 1>{});
+}
 
 }  // namespace rfekit::crane

@@ -220,23 +220,17 @@ class AFrameSystem final : public System {
 std::unique_ptr<System> AFrameModel::MakeSystem() const {
   const BoomModel& boom = Boom();
   const double g = parts().g;
-  const auto reduced = [&]<int M>() -> std::unique_ptr<System> {
-    return std::make_unique<AFrameSystem<ReducedBoom<M>>>(*this,
-                                                          std::make_unique<ReducedBoom<M>>(boom, g));
+  const auto full = [&]() -> std::unique_ptr<System> {
+    return std::make_unique<AFrameSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom, g));
   };
-  if (boom.form != BoomForm::kFull) {
-    switch (boom.basis.modes) {
-      case 0: return reduced.operator()<0>();
-      case 1: return reduced.operator()<1>();
-      case 2: return reduced.operator()<2>();
-      case 3: return reduced.operator()<3>();
-      case 4: return reduced.operator()<4>();
-      case 5: return reduced.operator()<5>();
-      case 6: return reduced.operator()<6>();
-      default: break;
-    }
-  }
-  return std::make_unique<AFrameSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom, g));
+  if (boom.form == BoomForm::kFull) return full();
+  return WithFixedModes(
+      boom.basis.modes,
+      [&]<int M>() -> std::unique_ptr<System> {
+        return std::make_unique<AFrameSystem<ReducedBoom<M>>>(
+            *this, std::make_unique<ReducedBoom<M>>(boom, g));
+      },
+      full);
 }
 
 }  // namespace rfekit::crane::aframe

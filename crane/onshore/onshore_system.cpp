@@ -216,23 +216,17 @@ class OnshoreSystem final : public System {
 
 std::unique_ptr<System> OnshoreModel::MakeSystem() const {
   const double g = parts_.g;
-  const auto reduced = [&]<int M>() -> std::unique_ptr<System> {
-    return std::make_unique<OnshoreSystem<ReducedBoom<M>>>(
-        *this, std::make_unique<ReducedBoom<M>>(boom_, g));
+  const auto full = [&]() -> std::unique_ptr<System> {
+    return std::make_unique<OnshoreSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom_, g));
   };
-  if (boom_.form != BoomForm::kFull) {
-    switch (boom_.basis.modes) {
-      case 0: return reduced.operator()<0>();
-      case 1: return reduced.operator()<1>();
-      case 2: return reduced.operator()<2>();
-      case 3: return reduced.operator()<3>();
-      case 4: return reduced.operator()<4>();
-      case 5: return reduced.operator()<5>();
-      case 6: return reduced.operator()<6>();
-      default: break;
-    }
-  }
-  return std::make_unique<OnshoreSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom_, g));
+  if (boom_.form == BoomForm::kFull) return full();
+  return WithFixedModes(
+      boom_.basis.modes,
+      [&]<int M>() -> std::unique_ptr<System> {
+        return std::make_unique<OnshoreSystem<ReducedBoom<M>>>(
+            *this, std::make_unique<ReducedBoom<M>>(boom_, g));
+      },
+      full);
 }
 
 }  // namespace rfekit::crane::onshore

@@ -1,60 +1,40 @@
 // No heap allocation in a crane's hot paths, for every boom form: the right-hand side, the
 // outputs and the energies of crane::System, and a whole crane::Simulator run that reuses its
-// result (the criteria evaluated at every step included). Counted by interposing malloc (glibc:
-// the executable's definition takes precedence over libc's for every library, Eigen's
-// aligned_malloc and operator new included). Skipped under sanitizers, which interpose malloc
-// themselves.
+// result (the criteria evaluated at every step included). Counted by interposing malloc
+// (tests/support/allocation_counter.h; skipped under sanitizers).
 
-#include <atomic>
 #include <algorithm>
-#include <cstddef>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "crane/boom.h"
 #include "crane/onshore/onshore_crane.h"
-#include "crane/telescopic/telescopic_crane.h"
 #include "crane/simulator.h"
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define RFEKIT_NO_MALLOC_HOOK 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__GLIBC__)
-#define RFEKIT_NO_MALLOC_HOOK 1
-#endif
-
-#ifndef RFEKIT_NO_MALLOC_HOOK
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  return __libc_malloc(size);
-}
-#endif
+#include "crane/telescopic/telescopic_crane.h"
+#include "tests/support/allocation_counter.h"
 
 namespace rfekit::crane {
 namespace {
 
-template <typename F>
-long Allocations(F&& f) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  f();
-  return 0;
-#else
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-#endif
+using ::rfekit::testing::Allocations;
+
+// The allocations of 100 calls each of the right-hand side, the outputs and the energies of
+// `model`'s system at its representative state (the system built and sized before counting).
+long SystemCallAllocations(const CraneModel& model,
+                           const std::vector<optim::DriveFunction>& drives) {
+  auto system = model.MakeSystem();
+  system->SetDrives(drives);
+  const Eigen::VectorXd x = model.RepresentativeState();
+  Eigen::VectorXd xdot(x.size()), y(model.Outputs().size()), e(model.Energies().size());
+  return Allocations([&] {
+    for (int k = 0; k < 100; ++k) {
+      system->Derivative(1.0 + 1e-3 * k, x, xdot);
+      system->Outputs(1.0, x, y);
+      system->Energies(1.0, x, e);
+    }
+  });
 }
 
 struct Form {
@@ -65,26 +45,13 @@ struct Form {
 class CraneAllocation : public ::testing::TestWithParam<Form> {};
 
 TEST_P(CraneAllocation, RightHandSideOutputsEnergiesAndRunsAllocateNothing) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by the sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const onshore::OnshoreCrane crane{onshore::OnshoreCraneParams()};
   const auto model = crane.Build(GetParam().options);
   const DriveProblem problem = crane.Problem(*model);
   const std::vector<optim::DriveFunction> drives =
       problem.parameterisation.Build(problem.initial_decision);
-  auto system = model->MakeSystem();
-  system->SetDrives(drives);
-  const Eigen::VectorXd x = model->RepresentativeState();
-  Eigen::VectorXd xdot(x.size()), y(model->Outputs().size()), e(model->Energies().size());
-  EXPECT_EQ(Allocations([&] {
-              for (int k = 0; k < 100; ++k) {
-                system->Derivative(1.0 + 1e-3 * k, x, xdot);
-                system->Outputs(1.0, x, y);
-                system->Energies(1.0, x, e);
-              }
-            }),
-            0);
+  EXPECT_EQ(SystemCallAllocations(*model, drives), 0);
 
   // A whole run, reusing the simulator and its result: the second run allocates nothing (the
   // first sizes the workspaces, the result's vectors and their strings). RK4 on every form, so
@@ -109,9 +76,7 @@ TEST_P(CraneAllocation, RightHandSideOutputsEnergiesAndRunsAllocateNothing) {
 // The full boom with the modal damping model (rfe/damping_model.h): its non-diagonal damping
 // torques (ApplyMass and the low-rank product) in the right-hand side allocate nothing either.
 TEST(CraneAllocation, FullBoomWithModalDampingAllocatesNothing) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by the sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   onshore::OnshoreCraneParams params;
   params.boom.damping_ratio.reset();
   params.boom.damping_model = rfe::DampingModel::kModal;
@@ -138,9 +103,7 @@ TEST(CraneAllocation, FullBoomWithModalDampingAllocatesNothing) {
 // and a second whole run allocate nothing (the torque variant's full form: the free turntable's
 // pass and the two passes of the acceleration variant's torque output included).
 TEST(CraneAllocation, TelescopicCraneAllocatesNothing) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by the sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const telescopic::TelescopicCrane crane{telescopic::TelescopicParams()};
   for (const std::string& variant : crane.Variants()) {
     for (const BoomForm form : crane.Forms()) {
@@ -152,18 +115,7 @@ TEST(CraneAllocation, TelescopicCraneAllocatesNothing) {
       const DriveProblem problem = crane.Problem(*model);
       const std::vector<optim::DriveFunction> drives =
           problem.parameterisation.Build(problem.initial_decision);
-      auto system = model->MakeSystem();
-      system->SetDrives(drives);
-      const Eigen::VectorXd x = model->RepresentativeState();
-      Eigen::VectorXd xdot(x.size()), y(model->Outputs().size()), e(model->Energies().size());
-      EXPECT_EQ(Allocations([&] {
-                  for (int k = 0; k < 100; ++k) {
-                    system->Derivative(1.0 + 1e-3 * k, x, xdot);
-                    system->Outputs(1.0, x, y);
-                    system->Energies(1.0, x, e);
-                  }
-                }),
-                0);
+      EXPECT_EQ(SystemCallAllocations(*model, drives), 0);
       if (form != BoomForm::kRigid) continue;  // CVODE's own setup allocates per run
       Simulator simulator(*model, problem.criteria);
       SimulationOptions options;

@@ -17,6 +17,7 @@
 #include "rfe/cvode_integrator.h"
 #include "rfe/integrator.h"
 #include "optim/drive_function.h"
+#include "tests/crane/telescopic_test_util.h"
 
 namespace rfekit::crane::telescopic {
 namespace {
@@ -33,13 +34,8 @@ std::vector<optim::DriveFunction> NaiveDrives(const TelescopicCrane& crane) {
   return problem.parameterisation.Build(problem.initial_decision);
 }
 
-double Metric(const SimulationResult& r, const std::string& name) {
-  for (const MetricValue& m : r.metrics) {
-    if (m.name == name) return m.value;
-  }
-  ADD_FAILURE() << "no metric " << name;
-  return std::nan("");
-}
+using testing::BalanceObserver;
+using testing::Metric;
 
 // With EI, EI_lateral and GJ x 1e4 the boom is rigid for the load (its deflection 1e-4 of the
 // default's); the naive trapezoid's residual sway and rope force must be the rigid form's. 0.1 %
@@ -70,33 +66,6 @@ TEST(TelescopicFull, VeryStiffBoomGivesTheRigidFormsSwayAndRopeForce) {
             << " N; full run " << seconds << " s, " << f.steps << " steps\n";
 }
 
-// Records, after every accepted step, the total energy and the dissipated work so far (the
-// dissipation power integrated by the trapezoid rule over the steps).
-class EnergyObserver final : public rfe::IntegrationObserver {
- public:
-  EnergyObserver(System* system, int outputs)
-      : system_(system), e_(static_cast<int>(kEnergyCount)), y_(outputs) {}
-  bool OnStep(double t, Eigen::Ref<const Eigen::VectorXd> x, std::int64_t step,
-              const rfe::DenseOutput* /*dense*/) override {
-    system_->Energies(t, x, e_);
-    system_->Outputs(t, x, y_);
-    const double power = y_[kDissipation];
-    if (step > 0) work_ += 0.5 * (t - t_) * (power + power_);
-    t_ = t;
-    power_ = power;
-    if (step == 0) e0_ = e_.sum();
-    largest_error_ = std::max(largest_error_, std::abs(e_.sum() + work_ - e0_));
-    largest_kinetic_ = std::max(largest_kinetic_, e_[kKinetic]);
-    return true;
-  }
-  double largest_error_ = 0.0, largest_kinetic_ = 0.0, work_ = 0.0;
-
- private:
-  System* system_;
-  Eigen::VectorXd e_, y_;
-  double t_ = 0.0, power_ = 0.0, e0_ = 0.0;
-};
-
 // The whole crane without a slew (psi'' = 0: the foot is clamped and puts no power in), the load
 // started 0.5 m along the boom's plan and 1 m sideways off its rest: the total energy (kinetic and
 // gravity of chain and load, rope and boom strain) is constant without damping, and falls by
@@ -124,61 +93,23 @@ TEST(TelescopicFull, WholeCraneEnergyIsConservedOrDissipatedWithoutASlew) {
     o.max_step = 1e-3;
     o.linear_solver = rfe::CvodeLinearSolver::kKrylov;  // the chain's O(n) Newton block
     rfe::CvodeIntegrator cvode(o);
-    EnergyObserver observer(system.get(), static_cast<int>(model.Outputs().size()));
+    BalanceObserver observer(system.get(), static_cast<int>(model.Outputs().size()), 0.0);
     const rfe::IntegrationSummary summary = cvode.Integrate(*system, 0.0, 1.0, x, &observer);
     ASSERT_EQ(summary.termination, rfe::IntegrationTermination::kSuccess) << summary.message;
-    EXPECT_LT(observer.largest_error_, damped ? kDamped * observer.work_
-                                              : kUndamped * observer.largest_kinetic_);
+    EXPECT_EQ(observer.drive_work_, 0.0);
+    EXPECT_LT(observer.energy_error_, damped ? kDamped * observer.dissipated_work_
+                                             : kUndamped * observer.largest_kinetic_);
     if (damped) {
-      EXPECT_GT(observer.work_, 1e-2 * observer.largest_kinetic_);
+      EXPECT_GT(observer.dissipated_work_, 1e-2 * observer.largest_kinetic_);
     } else {
-      EXPECT_EQ(observer.work_, 0.0);
+      EXPECT_EQ(observer.dissipated_work_, 0.0);
     }
     std::cout << "[ measured ] " << (damped ? "damped" : "undamped")
-              << ": largest |E + W - E0| = " << observer.largest_error_
+              << ": largest |E + W - E0| = " << observer.energy_error_
               << " J, largest kinetic energy " << observer.largest_kinetic_ << " J, dissipated "
-              << observer.work_ << " J, " << summary.steps << " steps\n";
+              << observer.dissipated_work_ << " J, " << summary.steps << " steps\n";
   }
 }
-
-// Records the whole crane's balances after every step: the total energy against E(0) + the work
-// of M psi' - dissipation, and L_z against L_z(0) + the impulse of M - b_s psi' (the only moments
-// about the vertical axis with c_a = 0), both integrals by the trapezoid rule over the steps.
-class BalanceObserver final : public rfe::IntegrationObserver {
- public:
-  BalanceObserver(System* system, int outputs, double damping)
-      : system_(system), e_(static_cast<int>(kEnergyCount)), y_(outputs), b_(damping) {}
-  bool OnStep(double t, Eigen::Ref<const Eigen::VectorXd> x, std::int64_t step,
-              const rfe::DenseOutput* /*dense*/) override {
-    system_->Energies(t, x, e_);
-    system_->Outputs(t, x, y_);
-    const double power = y_[kSlewPower] - y_[kDissipation];
-    const double moment = y_[kSlewTorque] - b_ * y_[kPsiDot];
-    if (step > 0) {
-      work_ += 0.5 * (t - t_) * (power + power_);
-      impulse_ += 0.5 * (t - t_) * (moment + moment_);
-      drive_work_ += 0.5 * (t - t_) * (y_[kSlewPower] + drive_power_);
-    } else {
-      e0_ = e_.sum();
-      l0_ = y_[kAngularMomentum];
-    }
-    t_ = t;
-    power_ = power;
-    moment_ = moment;
-    drive_power_ = y_[kSlewPower];
-    energy_error_ = std::max(energy_error_, std::abs(e_.sum() - e0_ - work_));
-    momentum_error_ = std::max(momentum_error_, std::abs(y_[kAngularMomentum] - l0_ - impulse_));
-    largest_momentum_ = std::max(largest_momentum_, std::abs(y_[kAngularMomentum]));
-    return true;
-  }
-  double energy_error_ = 0.0, momentum_error_ = 0.0, largest_momentum_ = 0.0, drive_work_ = 0.0;
-
- private:
-  System* system_;
-  Eigen::VectorXd e_, y_;
-  double b_, t_ = 0.0, power_ = 0.0, moment_ = 0.0, drive_power_ = 0.0, work_ = 0.0,
-               impulse_ = 0.0, e0_ = 0.0, l0_ = 0.0;
-};
 
 // The full form's slew (4 s of the naive drive, every damping on but the air's) in both variants:
 // the torque variant's psi'' from the chain on the free turntable, the acceleration variant's

@@ -15,6 +15,7 @@
 #include "crane/telescopic/telescopic_model.h"
 #include "crane/trajectory.h"
 #include "optim/drive_function.h"
+#include "tests/crane/telescopic_test_util.h"
 
 namespace rfekit::crane::telescopic {
 namespace {
@@ -47,13 +48,7 @@ std::vector<optim::DriveFunction> NaiveDrives(const TelescopicCrane& crane) {
   return problem.parameterisation.Build(problem.initial_decision);
 }
 
-double Metric(const SimulationResult& r, const std::string& name) {
-  for (const MetricValue& m : r.metrics) {
-    if (m.name == name) return m.value;
-  }
-  ADD_FAILURE() << "no metric " << name;
-  return std::nan("");
-}
+using testing::Metric;
 
 // The independent reference of docs/telescopic-crane.md, "Verification" (an implementation of the
 // rigid-boom acceleration variant written apart from this code, RK4 at 1 ms; 0.5 ms agrees to 7

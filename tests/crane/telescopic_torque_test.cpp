@@ -18,6 +18,7 @@
 #include "optim/drive_function.h"
 #include "rfe/integrator.h"
 #include "rfe/rk4_integrator.h"
+#include "tests/crane/telescopic_test_util.h"
 #include "rfe/spatial_chain.h"
 #include "rfe/spatial_rfe_model.h"
 
@@ -37,13 +38,8 @@ optim::DriveFunction Constant(double value, double T) {
   return f;
 }
 
-double Metric(const SimulationResult& r, const std::string& name) {
-  for (const MetricValue& m : r.metrics) {
-    if (m.name == name) return m.value;
-  }
-  ADD_FAILURE() << "no metric " << name;
-  return std::nan("");
-}
+using testing::BalanceObserver;
+using testing::Metric;
 
 // Records, after every step, an output channel's largest deviation from a reference function of
 // the step's time and state, and the channel's largest magnitude.
@@ -66,36 +62,6 @@ class ChannelObserver final : public rfe::IntegrationObserver {
   Eigen::VectorXd y_;
   int channel_;
   Reference reference_;
-};
-
-// Records the total energy's largest deviation from E(0) + W_drive - W_dissipated, both works
-// the trapezoid rule over the steps of slewing_power and dissipation.
-class EnergyObserver final : public rfe::IntegrationObserver {
- public:
-  EnergyObserver(System* system, int outputs)
-      : system_(system), e_(static_cast<int>(kEnergyCount)), y_(outputs) {}
-  bool OnStep(double t, Eigen::Ref<const Eigen::VectorXd> x, std::int64_t step,
-              const rfe::DenseOutput* /*dense*/) override {
-    system_->Energies(t, x, e_);
-    system_->Outputs(t, x, y_);
-    const double power = y_[kSlewPower] - y_[kDissipation];
-    if (step > 0) {
-      work_ += 0.5 * (t - t_) * (power + power_);
-      drive_work_ += 0.5 * (t - t_) * (y_[kSlewPower] + drive_power_);
-    }
-    t_ = t;
-    power_ = power;
-    drive_power_ = y_[kSlewPower];
-    if (step == 0) e0_ = e_.sum();
-    largest_error_ = std::max(largest_error_, std::abs(e_.sum() - e0_ - work_));
-    return true;
-  }
-  double largest_error_ = 0.0, work_ = 0.0, drive_work_ = 0.0;
-
- private:
-  System* system_;
-  Eigen::VectorXd e_, y_;
-  double t_ = 0.0, power_ = 0.0, drive_power_ = 0.0, e0_ = 0.0;
 };
 
 // The torque variant's state: psi first in each half.
@@ -343,12 +309,13 @@ TEST(TelescopicTorque, EnergyBalancesTheDrivesPower) {
         const auto system = model->MakeSystem();
         system->SetDrives(drives);
         Eigen::VectorXd x = model->InitialState();
-        EnergyObserver observer(system.get(), static_cast<int>(model->Outputs().size()));
+        BalanceObserver observer(system.get(), static_cast<int>(model->Outputs().size()),
+                                 p.slewing.damping);
         rfe::Rk4Integrator rk4;
         rk4.SetStep(p.integration.dt);
         const rfe::IntegrationSummary s = rk4.Integrate(*system, 0.0, p.motion.T, x, &observer);
         ASSERT_EQ(s.termination, rfe::IntegrationTermination::kSuccess) << s.message;
-        error[halving] = observer.largest_error_;
+        error[halving] = observer.energy_error_;
         work = observer.drive_work_;
       }
       std::cout << "[ measured ] " << variant << ", " << ToString(form) << ": largest |E - E0 - W| "

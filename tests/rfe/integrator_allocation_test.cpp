@@ -1,14 +1,12 @@
 // No heap allocation in the hot paths: RK4 and Dormand-Prince integrations (after the workspace
 // is sized by a first call), MassMatrixSystem::Accelerations and the constrained solve (4); CVODE
-// allocates nothing per step with an analytic Jacobian. Counted by interposing malloc (glibc: the
-// executable's definition takes precedence over libc's for every library, Eigen's aligned_malloc
-// and operator new included). Skipped under sanitizers, which interpose malloc themselves.
+// allocates nothing per step with an analytic Jacobian. Counted by interposing malloc
+// (tests/support/allocation_counter.h; skipped under sanitizers).
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstddef>
+#include <cstdlib>
 
 #include "rfe/constrained_system.h"
 #include "rfe/cvode_integrator.h"
@@ -16,48 +14,12 @@
 #include "rfe/rk4_integrator.h"
 #include "rfe/spatial_chain.h"
 #include "tests/rfe/integrator_test_systems.h"
-
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define RFEKIT_NO_MALLOC_HOOK 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__GLIBC__)
-#define RFEKIT_NO_MALLOC_HOOK 1
-#endif
-
-#ifndef RFEKIT_NO_MALLOC_HOOK
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-  return __libc_malloc(size);
-}
-#endif
+#include "tests/support/allocation_counter.h"
 
 namespace rfekit::rfe {
 namespace {
 
-// Counts the allocations of `f()`.
-template <typename F>
-long Allocations(F&& f) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  f();
-  return 0;
-#else
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-#endif
-}
+using ::rfekit::testing::Allocations;
 
 // 7 coupled oscillators, 14 states (the size of a reduced crane model).
 class Linear14 final : public OdeSystem {
@@ -97,10 +59,19 @@ class MaxObserver final : public IntegrationObserver {
   Eigen::VectorXd mid_ = Eigen::VectorXd::Zero(14);
 };
 
+// The counter itself: it sees an allocation (so that a zero below means none, not a dead hook).
+TEST(Allocation, TheCounterCountsAnAllocation) {
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  static void* volatile escaped = nullptr;  // the compiler may not drop a malloc that escapes
+  EXPECT_EQ(Allocations([] {
+              escaped = std::malloc(64);
+              std::free(escaped);
+            }),
+            1);
+}
+
 TEST(Allocation, Rk4IntegrateAllocatesNothingOnceSized) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by a sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   Linear14 system;
   Rk4Integrator rk4(Rk4Options{.step = 1e-3});
   Eigen::VectorXd x = Eigen::VectorXd::Constant(14, 0.1);
@@ -112,9 +83,7 @@ TEST(Allocation, Rk4IntegrateAllocatesNothingOnceSized) {
 }
 
 TEST(Allocation, DormandPrinceIntegrateAllocatesNothingOnceSized) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by a sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   Linear14 system;
   DormandPrinceIntegrator dopri;
   Eigen::VectorXd x = Eigen::VectorXd::Constant(14, 0.1);
@@ -126,9 +95,7 @@ TEST(Allocation, DormandPrinceIntegrateAllocatesNothingOnceSized) {
 }
 
 TEST(Allocation, CvodeAllocatesNothingPerStep) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by a sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   // CVODE may allocate in CVodeReInit; what matters is that the count does not grow with steps.
   // With the analytic Jacobian: SUNDIALS 6.4's difference-quotient Jacobian (cvLsDenseDQJac)
   // clones an empty N_Vector, i.e. allocates 3 small blocks, per Jacobian evaluation.
@@ -178,9 +145,7 @@ class PointPendulum final : public ConstrainedSystem {
 };
 
 TEST(Allocation, ConstrainedSolveAllocatesNothing) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by a sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   PointPendulum model;
   for (SaddlePointSolver solver : {SaddlePointSolver::kSchurComplement, SaddlePointSolver::kLu}) {
     ConstrainedMechanicalSystem system(
@@ -199,9 +164,7 @@ TEST(Allocation, ConstrainedSolveAllocatesNothing) {
 // The spatial chain's algorithms on a caller-owned workspace (spatial_chain.h): no allocation
 // after the workspace, the vectors and the matrix are built.
 TEST(Allocation, SpatialChainAlgorithmsAllocateNothing) {
-#ifdef RFEKIT_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is interposed by a sanitizer";
-#endif
+  RFEKIT_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const int n = 10;
   std::vector<SpatialChainBody> bodies(n + 1, {1.0, 2.0, 0.5, Eigen::Vector3d(0.1, 0.2, 0.2)});
   std::vector<SpatialChainJoint> joints(
