@@ -8,12 +8,14 @@
 // psi row with the boom's (docs/telescopic-crane.md "The slewing torque variant").
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "crane/grid_sincos.h"
 #include "crane/telescopic/telescopic_model.h"
 #include "modal/spatial_modes.h"
 #include "rfe/spatial_chain.h"
@@ -131,6 +133,8 @@ class RopeAndLoad {
 // asked for (null pointers: not asked for).
 class TelescopicSystemBase : public System {
  public:
+  // reject_non_finite: the full form's (CVODE tries non-finite states); the other forms, run by
+  // RK4, fuse the outputs with the derivative (Outputs below).
   TelescopicSystemBase(const TelescopicModel& model, bool reject_non_finite)
       : model_(&model),
         rope_(model),
@@ -141,7 +145,10 @@ class TelescopicSystemBase : public System {
         t_end_(model.Params().motion.T),
         t_brake_(t_end_ + kSameTime * std::max(1.0, std::abs(t_end_))),
         torque_driven_(model.TorqueDriven()),
-        reject_non_finite_(reject_non_finite) {}
+        reject_non_finite_(reject_non_finite),
+        fuse_outputs_(!reject_non_finite),
+        cached_x_(VectorXd::Zero(model.StateSize())),
+        cached_xdot_(VectorXd::Zero(model.StateSize())) {}
 
   int StateSize() const override { return model_->StateSize(); }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -150,14 +157,30 @@ class TelescopicSystemBase : public System {
     drives_ = drives;
     cursor_ = 0;
     time_ = kNoTime;
+    cached_time_ = kNoTime;  // the kept derivative belongs to the old drives
   }
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
     if (reject_non_finite_ && !x.allFinite()) return false;
+    if (fuse_outputs_ && t == cached_time_ &&
+        std::memcmp(x.data(), cached_x_.data(), sizeof(double) * static_cast<size_t>(x.size())) ==
+            0) {
+      xdot = cached_xdot_;
+      return true;
+    }
     Evaluate(t, x, xdot.data(), nullptr, nullptr);
     return true;
   }
+  // RK4 asks for the outputs of an accepted step where its next step starts: the derivative is
+  // computed there too and kept for that step's first stage (one evaluation of five per step
+  // saved; bit for bit the one Derivative computes, the outputs' extra terms do not enter it).
   bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
-    Evaluate(t, x, nullptr, values.data(), nullptr);
+    if (!fuse_outputs_) {
+      Evaluate(t, x, nullptr, values.data(), nullptr);
+      return true;
+    }
+    Evaluate(t, x, cached_xdot_.data(), values.data(), nullptr);
+    cached_time_ = t;
+    cached_x_ = x;
     return true;
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
@@ -192,6 +215,7 @@ class TelescopicSystemBase : public System {
     slew_.psi_ddot = 0.0;
     OnNewSlew();
   }
+  bool TorqueDriven() const { return torque_driven_; }
   // The torque variant's psi rows of xdot (psi', psi''; zero while the brake holds).
   void WriteSlewRates(double* xdot) const {
     if (o_ == 0) return;
@@ -224,10 +248,13 @@ class TelescopicSystemBase : public System {
   // row that ends within round-off of T still sees the slew of [0, T].
   double t_end_, t_brake_;
   bool torque_driven_;
-  bool reject_non_finite_;
+  bool reject_non_finite_, fuse_outputs_;
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;
   double time_ = kNoTime;
+  // The state of the last Outputs call and the derivative there (fused forms).
+  double cached_time_ = kNoTime;
+  VectorXd cached_x_, cached_xdot_;
 };
 
 // The rigid boom: the tip turns with the upper structure, r_T = R_z(psi) r_T(0); the state is the
@@ -241,7 +268,9 @@ class TelescopicSystem final : public TelescopicSystemBase {
 
  private:
   void OnNewSlew() override {
-    const double c = std::cos(slew_.psi), s = std::sin(slew_.psi);
+    Eigen::Vector2d u;  // (cos psi, sin psi); psi changes little from call to call
+    psi_sincos_.Evaluate(slew_.psi, &u, nullptr);
+    const double c = u.x(), s = u.y();
     // r_T = R_z(psi) r_T(0), v_T = psi' e_z x r_T (tip0_ has y = 0 in {U}).
     tip_ = Vector3d(c * tip0_.x() - s * tip0_.y(), s * tip0_.x() + c * tip0_.y(), tip0_.z());
     tip_velocity_ = slew_.psi_dot * Vector3d(-tip_.y(), tip_.x(), 0.0);
@@ -282,6 +311,7 @@ class TelescopicSystem final : public TelescopicSystemBase {
   Vector3d tip0_;
   double boom_inertia_;  // I_b
   Vector3d tip_ = Vector3d::Zero(), tip_velocity_ = Vector3d::Zero();  // at the slew's time
+  GridSinCos psi_sincos_;
 };
 
 // The full form: the slew prescribes the chain's foot piece (body 0 at R_z(psi) R_luff), the
@@ -464,13 +494,20 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         f_eff_(model.Modal()->gravity_load),
         acc_(VectorXd::Zero(model.Modal()->modes.omega.size())),
         coupling_(VectorXd::Zero(model.Modal()->modes.omega.size())),
+        centrifugal_p_(VectorXd::Zero(model.Modal()->modes.omega.size())),
         jacobian_(3, model.Modal()->modes.omega.size()) {}
 
  private:
-  // The modal matrices the slew sets.
+  // cos and sin of psi, and the modal matrices the slew sets. The acceleration variant's slew
+  // depends on t alone and is kept for the calls at the same t (two of RK4's four); the torque
+  // variant's changes at every call (psi and psi' are state), and there Evaluate applies the
+  // slew's terms to p and p' directly from the products of the psi row instead.
   void OnNewSlew() override {
-    cos_ = std::cos(slew_.psi);
-    sin_ = std::sin(slew_.psi);
+    Eigen::Vector2d u;  // (cos psi, sin psi)
+    psi_sincos_.Evaluate(slew_.psi, &u, nullptr);
+    cos_ = u.x();
+    sin_ = u.y();
+    if (TorqueDriven()) return;
     const modal::SlewingModalBasis& b = *basis_;
     const double a = slew_.psi_ddot, w2 = slew_.psi_dot * slew_.psi_dot;
     const int m = m_modes_;
@@ -518,11 +555,13 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
                  Vector3d(c * vu.x() - s * vu.y(), s * vu.x() + c * vu.y(), vu.z()));
     // The psi row's coupling c = b_a + A_a p, inertia J(p) and the rest of its right side
     // (without M - b_s psi'), and the boom's angular momentum about z, c.p' + psi' (J(p) - J_s).
-    // Only while the torque drives (the psi row is solved) or for the outputs (the torque and
-    // L_z): the acceleration variant's right-hand side does without.
+    // In the torque variant (the psi row is solved, and its products A_a p and A_w p give the p
+    // rows' slew terms) or for the outputs (the torque and L_z): the acceleration variant's
+    // right-hand side does without.
     double inertia = inertia_ + basis.slew_inertia, rest = rope_.MomentOnTip();
     double boom_momentum = 0.0;
-    const bool psi_row = free_ || y != nullptr;
+    const bool torque_driven = TorqueDriven();
+    const bool psi_row = torque_driven || y != nullptr;
     for (int i = 0; psi_row && i < m; ++i) {
       double ap = basis.euler_load[i], awp = 0.0, aad = 0.0, awd = 0.0;
       for (int j = 0; j < m; ++j) {
@@ -532,6 +571,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         awd += basis.centrifugal_stiffness(i, j) * pd[j];
       }
       coupling_[i] = ap;
+      centrifugal_p_[i] = awp;
       inertia -= 2.0 * basis.centrifugal_load[i] * p[i] + p[i] * awp;
       rest += -pd[i] * aad + 2.0 * w * (basis.centrifugal_load[i] * pd[i] + p[i] * awd);
       boom_momentum += ap * pd[i];
@@ -543,9 +583,23 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
       const Vector3d pull = rope_.PullOnTip();
       const Vector3d F(c * pull.x() + s * pull.y(), -s * pull.x() + c * pull.y(), pull.z());
       for (int i = 0; i < m; ++i) {
-        double acc = -f_eff_[i] + jacobian_(0, i) * F.x() + jacobian_(1, i) * F.y() +
+        // The slew's terms: from k_eff_, c_eff_ and f_eff_ in the acceleration variant; in the
+        // torque variant -(c_g + psi'' b_a + psi'^2 b_w) - psi'' A_a p - psi'^2 A_w p - psi' G p'
+        // with b_a + A_a p = c and A_w p from the psi row.
+        const double slew_load =
+            torque_driven ? basis.gravity_load[i] + slew_.psi_ddot * coupling_[i] +
+                                w * w * (basis.centrifugal_load[i] + centrifugal_p_[i])
+                          : f_eff_[i];
+        double acc = -slew_load + jacobian_(0, i) * F.x() + jacobian_(1, i) * F.y() +
                      jacobian_(2, i) * F.z();
-        for (int j = 0; j < m; ++j) acc -= k_eff_(i, j) * p[j] + c_eff_(i, j) * pd[j];
+        if (torque_driven) {
+          for (int j = 0; j < m; ++j) {
+            acc -= stiffness_(i, j) * p[j] +
+                   (basis.damping(i, j) + w * basis.gyroscopic(i, j)) * pd[j];
+          }
+        } else {
+          for (int j = 0; j < m; ++j) acc -= k_eff_(i, j) * p[j] + c_eff_(i, j) * pd[j];
+        }
         acc_[i] = acc;  // p'' at psi'' = slew_.psi_ddot (0 while free)
       }
       const double drive = -damping_ * w + rest;  // the psi row's right side but M
@@ -618,7 +672,8 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
   Eigen::MatrixXd k_eff_, c_eff_;
   VectorXd f_eff_;
   double cos_ = 1.0, sin_ = 0.0;
-  VectorXd acc_, coupling_;    // p'' and c = b_a + A_a p (m), scratch
+  GridSinCos psi_sincos_;
+  VectorXd acc_, coupling_, centrifugal_p_;  // p'', c = b_a + A_a p and A_w p (m), scratch
   Eigen::Matrix3Xd jacobian_;  // J_T(p) (3 x m), scratch
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -98,6 +99,48 @@ TEST(TelescopicCrane, HasTheRigidModalAndFullForms) {
   EXPECT_TRUE(crane.HasForm(BoomForm::kRigid));
   EXPECT_TRUE(crane.HasForm(BoomForm::kModal));  // tests/crane/telescopic_modal_test.cpp
   EXPECT_TRUE(crane.HasForm(BoomForm::kFull));   // tests/crane/telescopic_full_test.cpp
+}
+
+// The rigid and modal forms (run by RK4) compute the derivative with the outputs and keep it
+// for the next step's first stage: that derivative must be bit for bit the one Derivative alone
+// computes, and a different state or time at the next call must not reuse it.
+TEST(TelescopicCrane, OutputsKeepTheDerivativeBitForBitForTheSameStateOnly) {
+  const TelescopicCrane crane{TelescopicParams{}};
+  for (const std::string& variant : crane.Variants()) {
+    for (const BoomForm form : {BoomForm::kRigid, BoomForm::kModal}) {
+      SCOPED_TRACE(std::string(ToString(form)) + ", " + variant);
+      ModelOptions o;
+      o.form = form;
+      o.variant = variant;
+      const auto model = crane.Build(o);
+      const DriveProblem problem = crane.DefaultProblem(*model);
+      const std::vector<optim::DriveFunction> drives =
+          problem.parameterisation.Build(problem.initial_decision);
+      const auto fused = model->MakeSystem(), alone = model->MakeSystem();
+      fused->SetDrives(drives);
+      alone->SetDrives(drives);
+      Eigen::VectorXd x = model->InitialState();
+      x.tail(x.size() / 2).setConstant(0.01);  // every rate non-zero
+      const int n = static_cast<int>(x.size());
+      Eigen::VectorXd y(model->Outputs().size()), kept(n), direct(n);
+      const double t = 3.7;
+      ASSERT_TRUE(fused->Outputs(t, x, y));
+      ASSERT_TRUE(fused->Derivative(t, x, kept));
+      ASSERT_TRUE(alone->Derivative(t, x, direct));
+      for (int i = 0; i < n; ++i) EXPECT_EQ(kept[i], direct[i]) << model->StateName(i);
+      // Another state, then another time, after the outputs at (t, x).
+      Eigen::VectorXd x2 = x;
+      x2[n - 1] += 1e-3;
+      ASSERT_TRUE(fused->Outputs(t, x, y));
+      ASSERT_TRUE(fused->Derivative(t, x2, kept));
+      ASSERT_TRUE(alone->Derivative(t, x2, direct));
+      EXPECT_EQ(kept, direct);
+      ASSERT_TRUE(fused->Outputs(t, x, y));
+      ASSERT_TRUE(fused->Derivative(t + 1e-3, x, kept));
+      ASSERT_TRUE(alone->Derivative(t + 1e-3, x, direct));
+      EXPECT_EQ(kept, direct);
+    }
+  }
 }
 
 // A slow, small slew on a stiff rope: the linear pendulum. Lengths: l = l_u + the static stretch.

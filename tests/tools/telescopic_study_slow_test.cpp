@@ -62,7 +62,7 @@ TEST(TelescopicStudy, DefaultStudyCutsTheResidualSwayAndTheFullModelConfirmsIt) 
 // elastic one: infeasible there), the optimiser on m = 3 must reach a feasible drive with at most
 // 10 % of the naive sway that the full form confirms — feasible (the end conditions within their
 // tolerances there too, with the margins on the reduced model), the agreement check passed
-// (measured: 4.70 m -> 0.00046 m on m = 3, 0.0017 m on full-30, 595 evaluations).
+// (measured: 4.70 m -> 0.00068 m on m = 3, 0.0018 m on full-30, 600 evaluations).
 TEST(TelescopicStudy, TorqueVariantReachesTheTargetWithoutSwayOnTheFullModelToo) {
   const io::LoadedModel file =
       io::LoadModel(std::string(RFEKIT_SOURCE_DIR) + "/examples/telescopic.toml");
