@@ -22,10 +22,17 @@ namespace rfekit::crane {
 class GridSinCos {
  public:
   // u = (cos a, sin a) and, when `n` is not null, n = (-sin a, cos a) (u turned by +90 degrees),
-  // for an `angle` a in rad (finite, |a| < 1e12). Computed as whole 2-vectors: the rotation of
-  // (cos a_k, sin a_k) by delta, u = u_k + (n_k delta + (u_k (cos delta - 1) + n_k (sin delta -
-  // delta))), which is the formula above component by component.
+  // for an `angle` a in rad. Computed as whole 2-vectors: the rotation of (cos a_k, sin a_k) by
+  // delta, u = u_k + (n_k delta + (u_k (cos delta - 1) + n_k (sin delta - delta))), which is the
+  // formula above component by component. Angles of 2^40 rad (1.1e12) and more, infinities and
+  // NaN go to std::cos / std::sin (the grid's rounding below is exact for |a| 256 < 2^51 only).
   [[gnu::always_inline]] void Evaluate(double angle, Eigen::Vector2d* u, Eigen::Vector2d* n) {
+    if (!(std::abs(angle) < kLargestAngle)) [[unlikely]] {
+      const double c = std::cos(angle), s = std::sin(angle);
+      *u = Eigen::Vector2d(c, s);
+      if (n != nullptr) *n = Eigen::Vector2d(-s, c);
+      return;
+    }
     // Round to the nearest integer by adding and subtracting 1.5 * 2^52 (exact for |x| < 2^51;
     // no libm call, no SSE4.1 rounding instruction needed).
     const double k = (angle * kSteps + kRound) - kRound;
@@ -67,6 +74,7 @@ class GridSinCos {
 
  private:
   static constexpr double kSteps = 256.0;               // grid points per rad
+  static constexpr double kLargestAngle = 1099511627776.0;  // rad, 2^40: the grid's range
   static constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52
   double k_ = std::numeric_limits<double>::quiet_NaN();  // grid index (NaN: none yet)
   double a_k_ = 0.0;                                     // rad, k / 256

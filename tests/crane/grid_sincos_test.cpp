@@ -3,6 +3,7 @@
 #include "crane/grid_sincos.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -37,6 +38,31 @@ TEST(GridSinCos, AgreesWithLibmToAFewUlp) {
       EXPECT_NEAR(c, std::cos(a), kUlpTolerance) << a;
     }
   }
+}
+
+// Beyond the grid's range (|a| >= 2^40 rad), and for infinities and NaN, libm's own values.
+TEST(GridSinCos, HugeAndNonFiniteAnglesAreLibmsValues) {
+  GridSinCos grid;
+  for (const double a : {1099511627776.0, -3e15, 1e300, 1.5e12 + 0.25}) {
+    double s = 0.0, c = 0.0;
+    grid.Evaluate(a, &s, &c);
+    EXPECT_EQ(s, std::sin(a)) << a;
+    EXPECT_EQ(c, std::cos(a)) << a;
+  }
+  // Just below the range the grid still agrees to a few ulp (k < 2^48: its rounding is exact).
+  const double a = 1099511627775.75;
+  double s = 0.0, c = 0.0;
+  grid.Evaluate(a, &s, &c);
+  EXPECT_NEAR(s, std::sin(a), kUlpTolerance);
+  EXPECT_NEAR(c, std::cos(a), kUlpTolerance);
+  for (const double bad : {std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()}) {
+    grid.Evaluate(bad, &s, &c);
+    EXPECT_TRUE(std::isnan(s) && std::isnan(c)) << bad;
+  }
+  grid.Evaluate(0.5, &s, &c);  // and back on the grid
+  EXPECT_NEAR(s, std::sin(0.5), kUlpTolerance);
 }
 
 TEST(GridSinCos, VectorFormIsTheUnitVectorAndItsNormal) {
