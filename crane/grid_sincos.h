@@ -73,11 +73,11 @@ class GridSinCos {
   }
 
  private:
-  static constexpr double kSteps = 256.0;               // grid points per rad
+  static constexpr double kSteps = 256.0;                   // grid points per rad
   static constexpr double kLargestAngle = 1099511627776.0;  // rad, 2^40: the grid's range
-  static constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52
-  double k_ = std::numeric_limits<double>::quiet_NaN();  // grid index (NaN: none yet)
-  double a_k_ = 0.0;                                     // rad, k / 256
+  static constexpr double kRound = 6755399441055744.0;      // 1.5 * 2^52
+  double k_ = std::numeric_limits<double>::quiet_NaN();     // grid index (NaN: none yet)
+  double a_k_ = 0.0;                                        // rad, k / 256
   // (cos a_k, sin a_k), (-sin a_k, cos a_k), -(cos a_k, sin a_k)
   Eigen::Vector2d u_k_{1.0, 0.0}, n_k_{0.0, 1.0}, m_k_{-1.0, 0.0};
 };
