@@ -18,9 +18,9 @@
 #include "optim/drive_function.h"
 #include "rfe/integrator.h"
 #include "rfe/rk4_integrator.h"
-#include "tests/crane/telescopic_test_util.h"
 #include "rfe/spatial_chain.h"
 #include "rfe/spatial_rfe_model.h"
+#include "tests/crane/telescopic_test_util.h"
 
 namespace rfekit::crane::telescopic {
 namespace {
