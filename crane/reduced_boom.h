@@ -7,11 +7,13 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <utility>
 
 #include <Eigen/Core>
 
 #include "crane/boom.h"
+#include "crane/crane_model.h"
 #include "crane/grid_sincos.h"
 
 namespace rfekit::crane {
@@ -197,6 +199,25 @@ auto WithFixedModes(int modes, Fixed&& fixed, Other&& other) {
     const bool found = ((modes == M && (result = fixed.template operator()<M>(), true)) || ...);
     return found ? std::move(result) : other();
   }(std::make_integer_sequence<int, kMaxFixedModes + 1>{});
+}
+
+// A crane kind's System on its boom's form: Kind<ReducedBoom<M>> (the boom's calls inlined into
+// the kind's right-hand side) for the rigid and modal forms with up to kMaxFixedModes modes,
+// Kind<PlanarBoomBody> for the full form and more modes. Kind<Body> is constructed from
+// (model, std::unique_ptr<Body>); a kind's MakeSystem is this one call.
+template <template <class> class Kind, class Model>
+std::unique_ptr<System> MakeFormSystem(const Model& model, const BoomModel& boom, double gravity) {
+  const auto planar = [&]() -> std::unique_ptr<System> {
+    return std::make_unique<Kind<PlanarBoomBody>>(model, MakePlanarBoomBody(boom, gravity));
+  };
+  if (boom.form == BoomForm::kFull) return planar();
+  return WithFixedModes(
+      boom.basis.modes,
+      [&]<int M>() -> std::unique_ptr<System> {
+        return std::make_unique<Kind<ReducedBoom<M>>>(
+            model, std::make_unique<ReducedBoom<M>>(boom, gravity));
+      },
+      planar);
 }
 
 }  // namespace rfekit::crane

@@ -218,19 +218,7 @@ class AFrameSystem final : public System {
 }  // namespace
 
 std::unique_ptr<System> AFrameModel::MakeSystem() const {
-  const BoomModel& boom = Boom();
-  const double g = parts().g;
-  const auto full = [&]() -> std::unique_ptr<System> {
-    return std::make_unique<AFrameSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom, g));
-  };
-  if (boom.form == BoomForm::kFull) return full();
-  return WithFixedModes(
-      boom.basis.modes,
-      [&]<int M>() -> std::unique_ptr<System> {
-        return std::make_unique<AFrameSystem<ReducedBoom<M>>>(
-            *this, std::make_unique<ReducedBoom<M>>(boom, g));
-      },
-      full);
+  return MakeFormSystem<AFrameSystem>(*this, Boom(), parts().g);
 }
 
 }  // namespace rfekit::crane::aframe

@@ -215,18 +215,7 @@ class OnshoreSystem final : public System {
 }  // namespace
 
 std::unique_ptr<System> OnshoreModel::MakeSystem() const {
-  const double g = parts_.g;
-  const auto full = [&]() -> std::unique_ptr<System> {
-    return std::make_unique<OnshoreSystem<PlanarBoomBody>>(*this, MakePlanarBoomBody(boom_, g));
-  };
-  if (boom_.form == BoomForm::kFull) return full();
-  return WithFixedModes(
-      boom_.basis.modes,
-      [&]<int M>() -> std::unique_ptr<System> {
-        return std::make_unique<OnshoreSystem<ReducedBoom<M>>>(
-            *this, std::make_unique<ReducedBoom<M>>(boom_, g));
-      },
-      full);
+  return MakeFormSystem<OnshoreSystem>(*this, boom_, parts_.g);
 }
 
 }  // namespace rfekit::crane::onshore
