@@ -11,6 +11,7 @@
 
 #include "crane/aframe/aframe_model.h"
 #include "crane/grid_sincos.h"
+#include "crane/kept_derivative.h"
 #include "crane/reduced_boom.h"
 
 namespace rfekit::crane::aframe {
@@ -39,7 +40,7 @@ class AFrameSystem final : public System {
   }
   void SetDrives(std::span<const optim::DriveFunction> drives) override {
     drives_ = drives;
-    cached_time_ = std::numeric_limits<double>::quiet_NaN();
+    kept_.Forget();
     vessel_time_ = std::numeric_limits<double>::quiet_NaN();  // drive_ is stale
   }
 
@@ -73,17 +74,13 @@ class AFrameSystem final : public System {
   // Outputs computes the derivative there too, and Derivative reuses it (one evaluation of five
   // per step saved).
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
-    if (t == cached_time_ && x == cached_x_) {
-      xdot = cached_xdot_;
-      return true;
-    }
+    if (kept_.Reuse(t, x.data(), xdot.data())) return true;
     return Evaluate(t, x, xdot.data(), nullptr, nullptr);
   }
   bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
-    cached_time_ = std::numeric_limits<double>::quiet_NaN();
-    if (!Evaluate(t, x, cached_xdot_.data(), values.data(), nullptr)) return false;
-    cached_time_ = t;
-    cached_x_ = x;
+    kept_.Forget();
+    if (!Evaluate(t, x, kept_.Slot(), values.data(), nullptr)) return false;
+    kept_.Keep(t, x.data());
     return true;
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
@@ -208,8 +205,7 @@ class AFrameSystem final : public System {
   double vessel_time_ = std::numeric_limits<double>::quiet_NaN();  // of the cached kinematics
   double drive_[2] = {0.0, 0.0};  // gamma'' and alpha'' (rad/s^2) at vessel_time_
   GridSinCos wt_sincos_, pitch_sincos_;  // of w t and of the pitch angle (crane/grid_sincos.h)
-  double cached_time_ = std::numeric_limits<double>::quiet_NaN();  // of the last Outputs
-  VectorXd cached_x_ = VectorXd::Zero(2 * nq_), cached_xdot_ = VectorXd::Zero(2 * nq_);
+  KeptDerivative kept_{2 * nq_};  // the derivative at the last Outputs call
   VesselMotion::State vessel_;
   PointMotion hinge_, drum_;
   VectorXd scratch_ = VectorXd::Zero(std::max(1, n_def_));  // deformation accelerations (outputs)

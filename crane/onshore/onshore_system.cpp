@@ -3,7 +3,6 @@
 // the drum turns under the drive, the load hangs on the rope or rests on the heaving deck.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <type_traits>
@@ -11,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "crane/grid_sincos.h"
+#include "crane/kept_derivative.h"
 #include "crane/onshore/onshore_model.h"
 #include "crane/reduced_boom.h"
 
@@ -49,25 +49,20 @@ class OnshoreSystem final : public System {
     drives_ = drives;
     cursor_ = 0;
     time_ = kNoTime;  // the drive's value at time_ is stale
-    cached_time_ = kNoTime;
+    kept_.Forget();
   }
   // The outputs of an accepted step are asked for at the point where RK4's next step starts:
   // Outputs computes the derivative there too, and Derivative reuses it (one evaluation of five
   // per step saved; the result is bit for bit the one Derivative computes).
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
-    if (kFuseOutputs && t == cached_time_ &&
-        std::memcmp(x.data(), cached_x_.data(), sizeof(double) * static_cast<size_t>(2 * nq_)) == 0) {
-      std::memcpy(xdot.data(), cached_xdot_.data(), sizeof(double) * static_cast<size_t>(2 * nq_));
-      return true;
-    }
+    if (kFuseOutputs && kept_.Reuse(t, x.data(), xdot.data())) return true;
     return Evaluate(t, x, xdot.data(), nullptr, nullptr);
   }
   bool Outputs(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
     if constexpr (!kFuseOutputs) return Evaluate(t, x, nullptr, values.data(), nullptr);
-    cached_time_ = kNoTime;
-    if (!Evaluate(t, x, cached_xdot_.data(), values.data(), nullptr)) return false;
-    cached_time_ = t;
-    cached_x_ = x;
+    kept_.Forget();
+    if (!Evaluate(t, x, kept_.Slot(), values.data(), nullptr)) return false;
+    kept_.Keep(t, x.data());
     return true;
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
@@ -207,9 +202,7 @@ class OnshoreSystem final : public System {
   // The values at time_ of what depends on t alone: the deck (m, m/s) and the drive (SI).
   double time_ = kNoTime, y_d_ = 0.0, y_d_dot_ = 0.0, drive_ = 0.0;
   GridSinCos deck_sincos_;
-  // The state of the last Outputs call and the derivative there.
-  double cached_time_ = kNoTime;
-  VectorXd cached_x_ = VectorXd::Zero(2 * nq_), cached_xdot_ = VectorXd::Zero(2 * nq_);
+  KeptDerivative kept_{2 * nq_};  // the derivative at the last Outputs call
 };
 
 }  // namespace

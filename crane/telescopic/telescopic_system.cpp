@@ -8,7 +8,6 @@
 // psi row with the boom's (docs/telescopic-crane.md "The slewing torque variant").
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <span>
 #include <vector>
@@ -16,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "crane/grid_sincos.h"
+#include "crane/kept_derivative.h"
 #include "crane/telescopic/telescopic_model.h"
 #include "modal/spatial_modes.h"
 #include "rfe/spatial_chain.h"
@@ -147,8 +147,7 @@ class TelescopicSystemBase : public System {
         torque_driven_(model.TorqueDriven()),
         reject_non_finite_(reject_non_finite),
         fuse_outputs_(!reject_non_finite),
-        cached_x_(VectorXd::Zero(model.StateSize())),
-        cached_xdot_(VectorXd::Zero(model.StateSize())) {}
+        kept_(model.StateSize()) {}
 
   int StateSize() const override { return model_->StateSize(); }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -157,16 +156,11 @@ class TelescopicSystemBase : public System {
     drives_ = drives;
     cursor_ = 0;
     time_ = kNoTime;
-    cached_time_ = kNoTime;  // the kept derivative belongs to the old drives
+    kept_.Forget();  // the kept derivative belongs to the old drives
   }
   bool Derivative(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> xdot) override {
     if (reject_non_finite_ && !x.allFinite()) return false;
-    if (fuse_outputs_ && t == cached_time_ &&
-        std::memcmp(x.data(), cached_x_.data(), sizeof(double) * static_cast<size_t>(x.size())) ==
-            0) {
-      xdot = cached_xdot_;
-      return true;
-    }
+    if (fuse_outputs_ && kept_.Reuse(t, x.data(), xdot.data())) return true;
     Evaluate(t, x, xdot.data(), nullptr, nullptr);
     return true;
   }
@@ -178,9 +172,9 @@ class TelescopicSystemBase : public System {
       Evaluate(t, x, nullptr, values.data(), nullptr);
       return true;
     }
-    Evaluate(t, x, cached_xdot_.data(), values.data(), nullptr);
-    cached_time_ = t;
-    cached_x_ = x;
+    kept_.Forget();
+    Evaluate(t, x, kept_.Slot(), values.data(), nullptr);
+    kept_.Keep(t, x.data());
     return true;
   }
   void Energies(double t, Eigen::Ref<const VectorXd> x, Eigen::Ref<VectorXd> values) override {
@@ -252,9 +246,7 @@ class TelescopicSystemBase : public System {
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;
   double time_ = kNoTime;
-  // The state of the last Outputs call and the derivative there (fused forms).
-  double cached_time_ = kNoTime;
-  VectorXd cached_x_, cached_xdot_;
+  KeptDerivative kept_;  // the derivative at the last Outputs call (fused forms)
 };
 
 // The rigid boom: the tip turns with the upper structure, r_T = R_z(psi) r_T(0); the state is the
