@@ -7,6 +7,7 @@
 // the upper structure ([0, T], "free") and held by the brake after T: each form then solves its
 // psi row with the boom's (docs/telescopic-crane.md "The slewing torque variant").
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -16,6 +17,7 @@
 
 #include "crane/grid_sincos.h"
 #include "crane/kept_derivative.h"
+#include "crane/reduced_boom.h"
 #include "crane/telescopic/telescopic_model.h"
 #include "modal/spatial_modes.h"
 #include "rfe/spatial_chain.h"
@@ -472,7 +474,15 @@ class TelescopicFullSystem final : public TelescopicSystemBase {
 // c.p'' + J(p) psi'' = M - b_s psi' + (r_T x S e_TN)_z - p'^T A_a p' + 2 psi' (b_w + A_w p).p'
 // — solved with the p rows by eliminating p'' while the torque drives, read for the torque
 // otherwise. Small loops over m (a few modes): no Eigen temporaries, no allocation.
+//
+// M: the number of modes as a compile-time constant (crane::WithFixedModes: the loops over the
+// modes unrolled, the basis' matrices copied into fixed-size members) or Eigen::Dynamic. The
+// same operations in the same order for every M: the results do not depend on it.
+template <int M>
 class TelescopicModalSystem final : public TelescopicSystemBase {
+  using Vec = Eigen::Matrix<double, M, 1>;
+  using Mat = Eigen::Matrix<double, M, M>;
+
  public:
   explicit TelescopicModalSystem(const TelescopicModel& model)
       : TelescopicSystemBase(model, false),
@@ -481,13 +491,23 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         tip0_(model.Modal()->tip),
         undeformed_tip_(TipAtZero(model.Params())),
         stiffness_(model.Modal()->stiffness + model.Modal()->gravity_stiffness),
+        modal_damping_(model.Modal()->damping),
+        gyroscopic_(model.Modal()->gyroscopic),
+        euler_stiffness_(model.Modal()->euler_stiffness),
+        centrifugal_stiffness_(model.Modal()->centrifugal_stiffness),
+        gravity_load_(model.Modal()->gravity_load),
+        euler_load_(model.Modal()->euler_load),
+        centrifugal_load_(model.Modal()->centrifugal_load),
+        tip_shapes_(model.Modal()->tip_shapes),
+        tip_curvature_{model.Modal()->tip_curvature[0], model.Modal()->tip_curvature[1],
+                       model.Modal()->tip_curvature[2]},
         k_eff_(stiffness_),
         c_eff_(model.Modal()->damping),
         f_eff_(model.Modal()->gravity_load),
-        acc_(VectorXd::Zero(model.Modal()->modes.omega.size())),
-        coupling_(VectorXd::Zero(model.Modal()->modes.omega.size())),
-        centrifugal_p_(VectorXd::Zero(model.Modal()->modes.omega.size())),
-        jacobian_(3, model.Modal()->modes.omega.size()) {}
+        acc_(Vec::Zero(m_modes_)),
+        coupling_(Vec::Zero(m_modes_)),
+        centrifugal_p_(Vec::Zero(m_modes_)),
+        jacobian_(3, m_modes_) {}
 
  private:
   // cos and sin of psi, and the modal matrices the slew sets. The acceleration variant's slew
@@ -500,16 +520,15 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
     cos_ = u.x();
     sin_ = u.y();
     if (TorqueDriven()) return;
-    const modal::SlewingModalBasis& b = *basis_;
     const double a = slew_.psi_ddot, w2 = slew_.psi_dot * slew_.psi_dot;
-    const int m = m_modes_;
+    const int m = Modes();
     for (int j = 0; j < m; ++j) {
       for (int i = 0; i < m; ++i) {
-        k_eff_(i, j) = stiffness_(i, j) + a * b.euler_stiffness(i, j) +
-                       w2 * b.centrifugal_stiffness(i, j);
-        c_eff_(i, j) = b.damping(i, j) + slew_.psi_dot * b.gyroscopic(i, j);
+        k_eff_(i, j) = stiffness_(i, j) + a * euler_stiffness_(i, j) +
+                       w2 * centrifugal_stiffness_(i, j);
+        c_eff_(i, j) = modal_damping_(i, j) + slew_.psi_dot * gyroscopic_(i, j);
       }
-      f_eff_[j] = b.gravity_load[j] + a * b.euler_load[j] + w2 * b.centrifugal_load[j];
+      f_eff_[j] = gravity_load_[j] + a * euler_load_[j] + w2 * centrifugal_load_[j];
     }
   }
 
@@ -517,7 +536,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
                 double* e) override {
     Slew(t, x);
     const modal::SlewingModalBasis& basis = *basis_;
-    const int m = m_modes_, o = o_, h = dof_;
+    const int m = Modes(), o = o_, h = dof_;
     const double* p = x.data() + o;
     const double* pd = x.data() + h + o;
     const Vector3d r(x[o + m], x[o + m + 1], x[o + m + 2]);
@@ -525,14 +544,14 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
     // The tip in {U}: r_T0 + T p + 1/2 [p^T G_a p]; its Jacobian J_T = T + [(G_a p)^T].
     Vector3d tip_u = tip0_, tip_rate_u = Vector3d::Zero();
     for (int a = 0; a < 3; ++a) {
-      const Eigen::MatrixXd& G = basis.tip_curvature[static_cast<size_t>(a)];
+      const Mat& G = tip_curvature_[static_cast<size_t>(a)];
       double position = 0.0, rate = 0.0;
       for (int j = 0; j < m; ++j) {
         double gp = 0.0;
         for (int i = 0; i < m; ++i) gp += G(i, j) * p[i];
-        const double jac = basis.tip_shapes(a, j) + gp;
+        const double jac = tip_shapes_(a, j) + gp;
         jacobian_(a, j) = jac;
-        position += (basis.tip_shapes(a, j) + 0.5 * gp) * p[j];
+        position += (tip_shapes_(a, j) + 0.5 * gp) * p[j];
         rate += jac * pd[j];
       }
       tip_u[a] += position;
@@ -555,17 +574,17 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
     const bool torque_driven = TorqueDriven();
     const bool psi_row = torque_driven || y != nullptr;
     for (int i = 0; psi_row && i < m; ++i) {
-      double ap = basis.euler_load[i], awp = 0.0, aad = 0.0, awd = 0.0;
+      double ap = euler_load_[i], awp = 0.0, aad = 0.0, awd = 0.0;
       for (int j = 0; j < m; ++j) {
-        ap += basis.euler_stiffness(i, j) * p[j];
-        awp += basis.centrifugal_stiffness(i, j) * p[j];
-        aad += basis.euler_stiffness(i, j) * pd[j];
-        awd += basis.centrifugal_stiffness(i, j) * pd[j];
+        ap += euler_stiffness_(i, j) * p[j];
+        awp += centrifugal_stiffness_(i, j) * p[j];
+        aad += euler_stiffness_(i, j) * pd[j];
+        awd += centrifugal_stiffness_(i, j) * pd[j];
       }
       coupling_[i] = ap;
       centrifugal_p_[i] = awp;
-      inertia -= 2.0 * basis.centrifugal_load[i] * p[i] + p[i] * awp;
-      rest += -pd[i] * aad + 2.0 * w * (basis.centrifugal_load[i] * pd[i] + p[i] * awd);
+      inertia -= 2.0 * centrifugal_load_[i] * p[i] + p[i] * awp;
+      rest += -pd[i] * aad + 2.0 * w * (centrifugal_load_[i] * pd[i] + p[i] * awd);
       boom_momentum += ap * pd[i];
     }
     boom_momentum += w * (inertia - inertia_);
@@ -579,15 +598,14 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
         // torque variant -(c_g + psi'' b_a + psi'^2 b_w) - psi'' A_a p - psi'^2 A_w p - psi' G p'
         // with b_a + A_a p = c and A_w p from the psi row.
         const double slew_load =
-            torque_driven ? basis.gravity_load[i] + slew_.psi_ddot * coupling_[i] +
-                                w * w * (basis.centrifugal_load[i] + centrifugal_p_[i])
+            torque_driven ? gravity_load_[i] + slew_.psi_ddot * coupling_[i] +
+                                w * w * (centrifugal_load_[i] + centrifugal_p_[i])
                           : f_eff_[i];
         double acc = -slew_load + jacobian_(0, i) * F.x() + jacobian_(1, i) * F.y() +
                      jacobian_(2, i) * F.z();
         if (torque_driven) {
           for (int j = 0; j < m; ++j) {
-            acc -= stiffness_(i, j) * p[j] +
-                   (basis.damping(i, j) + w * basis.gyroscopic(i, j)) * pd[j];
+            acc -= stiffness_(i, j) * p[j] + (modal_damping_(i, j) + w * gyroscopic_(i, j)) * pd[j];
           }
         } else {
           for (int j = 0; j < m; ++j) acc -= k_eff_(i, j) * p[j] + c_eff_(i, j) * pd[j];
@@ -647,7 +665,7 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
     if (y != nullptr) {
       rope_.WriteOutputs(slew_, y);
       for (int i = 0; i < m; ++i) {
-        for (int j = 0; j < m; ++j) y[kDissipation] += pd[i] * basis.damping(i, j) * pd[j];
+        for (int j = 0; j < m; ++j) y[kDissipation] += pd[i] * modal_damping_(i, j) * pd[j];
       }
       // Along {U}'s lateral direction e_y, from the undeformed tip.
       y[kTipLateral] = tip_u.y() - undeformed_tip_.y();
@@ -655,24 +673,47 @@ class TelescopicModalSystem final : public TelescopicSystemBase {
     }
   }
 
+  // The number of modes, a compile-time constant unless M is Eigen::Dynamic.
+  int Modes() const {
+    if constexpr (M == Eigen::Dynamic) {
+      return m_modes_;
+    } else {
+      return M;
+    }
+  }
+
   const modal::SlewingModalBasis* basis_;
   int m_modes_;
   Vector3d tip0_, undeformed_tip_;
-  Eigen::MatrixXd stiffness_;  // Lambda + K_g
+  Mat stiffness_;  // Lambda + K_g
+  // The basis' matrices the right-hand side reads, in M's fixed-size types.
+  Mat modal_damping_, gyroscopic_, euler_stiffness_, centrifugal_stiffness_;
+  Vec gravity_load_, euler_load_, centrifugal_load_;
+  Eigen::Matrix<double, 3, M> tip_shapes_;
+  std::array<Mat, 3> tip_curvature_;
   // At the slew's time: the stiffness, damping and load with the slew's terms (m x m, m x m, m),
   // cos and sin of psi.
-  Eigen::MatrixXd k_eff_, c_eff_;
-  VectorXd f_eff_;
+  Mat k_eff_, c_eff_;
+  Vec f_eff_;
   double cos_ = 1.0, sin_ = 0.0;
   GridSinCos psi_sincos_;
-  VectorXd acc_, coupling_, centrifugal_p_;  // p'', c = b_a + A_a p and A_w p (m), scratch
-  Eigen::Matrix3Xd jacobian_;  // J_T(p) (3 x m), scratch
+  Vec acc_, coupling_, centrifugal_p_;  // p'', c = b_a + A_a p and A_w p (m), scratch
+  Eigen::Matrix<double, 3, M> jacobian_;  // J_T(p) (3 x m), scratch
 };
 
 }  // namespace
 
 std::unique_ptr<System> TelescopicModel::MakeSystem() const {
-  if (IsModal()) return std::make_unique<TelescopicModalSystem>(*this);
+  if (IsModal()) {
+    return WithFixedModes(
+        static_cast<int>(Modal()->modes.omega.size()),
+        [&]<int M>() -> std::unique_ptr<System> {
+          return std::make_unique<TelescopicModalSystem<M>>(*this);
+        },
+        [&]() -> std::unique_ptr<System> {
+          return std::make_unique<TelescopicModalSystem<Eigen::Dynamic>>(*this);
+        });
+  }
   if (IsFull()) return std::make_unique<TelescopicFullSystem>(*this);
   return std::make_unique<TelescopicSystem>(*this);
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cmath>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -141,33 +142,38 @@ class EnergyAfter final : public rfe::IntegrationObserver {
   double e0_ = std::nan("");
 };
 
+// For m = 6 (the largest mode count on fixed-size types, crane::WithFixedModes) and m = 8 (the
+// run-time-size instance of the same system).
 TEST(TelescopicModal, WholeCraneEnergyIsConservedAfterTheSlew) {
   TelescopicParams p;
   p.boom.damping_ratio = 0.0;
   p.rope.damping_time = 0.0;
   const TelescopicCrane crane{p};
-  const auto model = crane.Build(Modal(6));
   const std::vector<optim::DriveFunction> drives = NaiveDrives(crane);
-  const SimulationResult r = Simulator(*model, crane.DefaultCriteria("")).Run(drives, {});
-  ASSERT_TRUE(r.ok) << r.integration.message;
-  const auto system = model->MakeSystem();
-  system->SetDrives(drives);
-  Eigen::VectorXd x = model->InitialState();
-  rfe::Rk4Options o;
-  o.step = p.integration.dt;
-  rfe::Rk4Integrator rk4(o);
-  EnergyAfter observer(system.get(), p.motion.T);
-  const double t_end = p.motion.T + p.motion.observation;
-  ASSERT_EQ(rk4.Integrate(*system, 0.0, t_end, x, &observer).termination,
-            rfe::IntegrationTermination::kSuccess);
-  double residual = 0.0;
-  for (const MetricValue& m : r.metrics) {
-    if (m.name == "residual_energy") residual = m.value;
+  for (const int modes : {6, 8}) {
+    SCOPED_TRACE("m = " + std::to_string(modes));
+    const auto model = crane.Build(Modal(modes));
+    const SimulationResult r = Simulator(*model, crane.DefaultCriteria("")).Run(drives, {});
+    ASSERT_TRUE(r.ok) << r.integration.message;
+    const auto system = model->MakeSystem();
+    system->SetDrives(drives);
+    Eigen::VectorXd x = model->InitialState();
+    rfe::Rk4Options o;
+    o.step = p.integration.dt;
+    rfe::Rk4Integrator rk4(o);
+    EnergyAfter observer(system.get(), p.motion.T);
+    const double t_end = p.motion.T + p.motion.observation;
+    ASSERT_EQ(rk4.Integrate(*system, 0.0, t_end, x, &observer).termination,
+              rfe::IntegrationTermination::kSuccess);
+    double residual = 0.0;
+    for (const MetricValue& m : r.metrics) {
+      if (m.name == "residual_energy") residual = m.value;
+    }
+    std::cout << "[ measured ] m = " << modes << ": largest |E - E(T)| after T "
+              << observer.largest_ << " J; residual energy of the load " << residual << " J\n";
+    EXPECT_GT(residual, 1e3);
+    EXPECT_LT(observer.largest_, 1e-5 * residual);
   }
-  std::cout << "[ measured ] largest |E - E(T)| after T " << observer.largest_
-            << " J; residual energy of the load " << residual << " J\n";
-  EXPECT_GT(residual, 1e3);
-  EXPECT_LT(observer.largest_, 1e-5 * residual);
 }
 
 }  // namespace
