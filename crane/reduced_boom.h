@@ -70,6 +70,9 @@ class ReducedBoom final : public PlanarBoomBody {
     tip_position_ = L_ * e_a + w_T_ * e_n;      // R [L, w_T]
     dT_dtheta_ = dT;
     e_n_ = e_n;
+    // The rows of [dr_T/dtheta, e_n]^T by column, for TipProjection.
+    projection_x_ = Vector2d(dT.x(), e_n.x());
+    projection_y_ = Vector2d(dT.y(), e_n.y());
     tip_velocity_ = theta_dot * dT + w_T_dot * e_n;
     if (moving_base_) {
       tip_position_ += base_.position;
@@ -80,26 +83,47 @@ class ReducedBoom final : public PlanarBoomBody {
   double TipDeflection() const override { return w_T_; }
 
   [[gnu::always_inline]] double Accelerations(const Vector2d& tip_force, double* q_ddot) override {
+    return AccelerationsUnderTipLoad(TipProjection(tip_force), q_ddot);
+  }
+
+  // After SetState: the generalised forces Q = (Q_theta, Q_n) = (F . dr_T/dtheta, F . e_n) of a
+  // tip force F. Linear in F: a crane whose tip force is a sum of tensions along known directions,
+  // F = sum S_i d_i, takes Q = sum S_i TipProjection(d_i) with the projections computed from the
+  // positions alone, and the tensions, known last, pass through two operations to Q.
+  [[gnu::always_inline]] Vector2d TipProjection(const Vector2d& force) const {
+    Vector2d q = force.x() * projection_x_;
+    q += force.y() * projection_y_;
+    return q;
+  }
+
+  // Accelerations(F) for the F whose TipProjection is Q.
+  [[gnu::always_inline]] double AccelerationsUnderTipLoad(const Vector2d& Q, double* q_ddot) {
     const Eigen::Map<const Vec> p(q_, m_);
     if (moving_base_) {
-      const double r_theta = GeneralisedForces(tip_force);
+      const double r_theta = GeneralisedForces(Q);
       const double theta_ddot = (r_theta - h_.dot(r_p_)) / (J_O_ + p.squaredNorm() - hh_);
       Eigen::Map<Vec>(q_ddot, m_) = r_p_ - h_ * theta_ddot;
       return theta_ddot;
     }
     const Eigen::Map<const Vec> p_dot(q_dot_, m_);
     // The state's part of r_theta and r_p and the tip force's part (Q_theta, Q_n psi_T) kept
-    // apart, and 1/den ahead: the force, known last in a right-hand side, then passes through a
-    // few operations only (theta'' = (r0_theta - h.r0_p + Q_theta - Q_n h.psi_T) / den).
+    // apart, and 1/den ahead:
+    //   theta'' = a0 + Q_theta / den - Q_n h.psi_T / den,  a0 = (r0_theta - h.r0_p) / den,
+    //   p''     = r0_p + Q_n psi_T - h theta''
+    //           = (r0_p - h a0) + Q_n (psi_T + h h.psi_T / den) - Q_theta h / den,
+    // so that from Q on, theta'' and p'' are two products and a sum each, apart.
     const double inv_den = 1.0 / (J_O_ + p.squaredNorm() - hh_);
     const double r0_theta = -2.0 * theta_dot_ * p.dot(p_dot) - g_ * (S_1_ * cs_ - sn_ * d_.dot(p));
     r_p_.noalias() = -(C_ * p_dot);
     r_p_ += (theta_dot_ * theta_dot_) * p - omega2_.cwiseProduct(p) - (g_ * cs_) * d_;
-    const double Q_theta = tip_force.dot(dT_dtheta_);
-    const double Q_n = tip_force.dot(e_n_);
-    const double theta_ddot = ((r0_theta - h_.dot(r_p_)) + (Q_theta - Q_n * h_psi_)) * inv_den;
-    Eigen::Map<Vec>(q_ddot, m_) = r_p_ + Q_n * psi_ - h_ * theta_ddot;
-    return theta_ddot;
+    const double a0 = (r0_theta - h_.dot(r_p_)) * inv_den;
+    const double c_n = h_psi_ * inv_den;
+    const double Q_theta = Q.x();
+    const double Q_n = Q.y();
+    // One expression, evaluated element by element: no temporaries (none allocated for m > 6).
+    Eigen::Map<Vec>(q_ddot, m_) =
+        (r_p_ - h_ * a0) + (Q_n * (psi_ + h_ * c_n) - Q_theta * (h_ * inv_den));
+    return a0 + (Q_theta * inv_den - Q_n * c_n);
   }
 
   // The angle prescribed: p'' = r_p - h theta''; the drive's moment closes the theta equation
@@ -108,7 +132,7 @@ class ReducedBoom final : public PlanarBoomBody {
                                                         const Vector2d& tip_force,
                                                         double* q_ddot) override {
     const Eigen::Map<const Vec> p(q_, m_);
-    const double r_theta = GeneralisedForces(tip_force);
+    const double r_theta = GeneralisedForces(TipProjection(tip_force));
     Eigen::Map<Vec> p_ddot(q_ddot, m_);
     p_ddot = r_p_ - h_ * theta_ddot;
     return (J_O_ + p.squaredNorm()) * theta_ddot + h_.dot(p_ddot) - r_theta;
@@ -154,10 +178,11 @@ class ReducedBoom final : public PlanarBoomBody {
 
  private:
   // The floating-frame equations' right-hand sides in the foot's translating frame, where the
-  // field f = g - a_foot acts on every mass: returns r_theta and fills r_p_,
+  // field f = g - a_foot acts on every mass, under the tip force F of TipProjection Q: returns
+  // r_theta and fills r_p_,
   //   r_theta = -2 theta' p.p' + f . d(first moment)/dtheta + F . dr_T/dtheta,
   //   r_p     = theta'^2 p - Omega^2 p - C_p p' + (f . e_n) d + (F . e_n) psi_T.
-  [[gnu::always_inline]] double GeneralisedForces(const Vector2d& tip_force) {
+  [[gnu::always_inline]] double GeneralisedForces(const Vector2d& Q) {
     const Eigen::Map<const Vec> p(q_, m_);
     const Eigen::Map<const Vec> p_dot(q_dot_, m_);
     // gravity_ kept as a vector: (0, -g) built here from scalars would be read back as a vector
@@ -166,9 +191,9 @@ class ReducedBoom final : public PlanarBoomBody {
     const double dp = d_.dot(p);
     const double field_theta = f.x() * (-sn_ * S_1_ - cs_ * dp) + f.y() * (cs_ * S_1_ - sn_ * dp);
     r_p_.noalias() = -(C_ * p_dot);
-    r_p_ += (theta_dot_ * theta_dot_) * p - omega2_.cwiseProduct(p) + f.dot(e_n_) * d_ +
-            tip_force.dot(e_n_) * psi_;
-    return -2.0 * theta_dot_ * p.dot(p_dot) + field_theta + tip_force.dot(dT_dtheta_);
+    r_p_ +=
+        (theta_dot_ * theta_dot_) * p - omega2_.cwiseProduct(p) + f.dot(e_n_) * d_ + Q.y() * psi_;
+    return -2.0 * theta_dot_ * p.dot(p_dot) + field_theta + Q.x();
   }
 
   const modal::ModalBasis* basis_;
@@ -183,6 +208,7 @@ class ReducedBoom final : public PlanarBoomBody {
   const double* q_dot_ = nullptr;
   double theta_dot_ = 0.0, cs_ = 1.0, sn_ = 0.0, w_T_ = 0.0;
   Vector2d dT_dtheta_ = Vector2d::Zero(), e_n_ = Vector2d::Zero();
+  Vector2d projection_x_ = Vector2d::Zero(), projection_y_ = Vector2d::Zero();
   GridSinCos sincos_;
 };
 

@@ -20,7 +20,8 @@ struct TensionOnlyLink {
 struct LinkState {
   double length = 0.0;                        // m, l
   double tension = 0.0;                       // N, S >= 0
-  Eigen::Vector2d force = Eigen::Vector2d::Zero();  // N, on the point (towards the anchor)
+  Eigen::Vector2d direction = Eigen::Vector2d::Zero();  // unit, from the point to the anchor
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();      // N, on the point: tension direction
 };
 
 [[gnu::always_inline]] inline LinkState EvaluateLink(const TensionOnlyLink& link, const Eigen::Vector2d& point,
@@ -34,6 +35,7 @@ struct LinkState {
                   ? std::max(0.0, link.stiffness * (s.length - link.unstretched) +
                                       link.damping * length_rate)
                   : 0.0;
+  s.direction = e;
   s.force = s.tension * e;
   return s;
 }
@@ -58,6 +60,7 @@ struct HoistRopeState {
   double elongation_rate = 0.0;  // m/s, dl'
   double unstretched = 0.0;      // m, l_u
   double stiffness = 0.0;        // N/m, k_r = EA / l_u
+  Eigen::Vector2d sheave_direction = Eigen::Vector2d::Zero();  // e_1 + e_2 (force per unit S)
   Eigen::Vector2d force_on_sheave = Eigen::Vector2d::Zero();  // N, S (e_1 + e_2)
   Eigen::Vector2d force_on_load = Eigen::Vector2d::Zero();    // N, -S e_2
   Eigen::Vector2d force_on_drum = Eigen::Vector2d::Zero();    // N, -S e_1 (on its support)
@@ -72,8 +75,10 @@ struct HoistRopeState {
                               const Eigen::Vector2d& load_velocity, HoistRopeState* s) {
   const Eigen::Vector2d d1 = drum - sheave;
   const Eigen::Vector2d d2 = load - sheave;
-  const double l1 = d1.norm();
-  const double l2 = d2.norm();
+  // Both lengths with one square root of a 2-vector (bit for bit the two norms).
+  const Eigen::Array2d lengths = Eigen::Array2d(d1.squaredNorm(), d2.squaredNorm()).sqrt();
+  const double l1 = lengths.x();
+  const double l2 = lengths.y();
   const Eigen::Vector2d e1 = d1 / l1;
   const Eigen::Vector2d e2 = d2 / l2;
   const double l_u = rope.unstretched_at_zero - rope.drum_radius * alpha;
@@ -88,7 +93,8 @@ struct HoistRopeState {
   s->elongation_rate = dl_dot;
   s->unstretched = l_u;
   s->stiffness = k_r;
-  s->force_on_sheave = S * (e1 + e2);
+  s->sheave_direction = e1 + e2;
+  s->force_on_sheave = S * s->sheave_direction;
   s->force_on_load = -S * e2;
   s->force_on_drum = -S * e1;
   return true;

@@ -16,6 +16,14 @@ struct Winch {
     return torque_driven ? (drive - tension * radius - viscous_damping * alpha_dot) / inertia
                          : drive;
   }
+  // The same with 1/J_b given (inverse_inertia, 1/(kg m^2)): a multiplication instead of the
+  // division, for right-hand sides where that division is on the critical path.
+  double Acceleration(double drive, double tension, double alpha_dot,
+                      double inverse_inertia) const {
+    return torque_driven
+               ? (drive - tension * radius - viscous_damping * alpha_dot) * inverse_inertia
+               : drive;
+  }
   // The drum torque (N m): the drive itself, or the torque a prescribed acceleration needs.
   double Torque(double drive, double tension, double alpha_dot) const {
     return torque_driven ? drive

@@ -26,9 +26,12 @@ constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
 // side) or PlanarBoomBody (the full form, through its virtual interface).
 template <class Body>
 class OnshoreSystem final : public System {
+  // The reduced forms (ReducedBoom<M>). The full form keeps every operation of the reference
+  // (CVODE's adaptive steps move with the last bit).
+  static constexpr bool kReduced = !std::is_same_v<Body, PlanarBoomBody>;
   // RK4 (the reduced forms) asks for the derivative where the outputs were just computed; CVODE
   // (the full form) does not, and there the copy would only cost.
-  static constexpr bool kFuseOutputs = !std::is_same_v<Body, PlanarBoomBody>;
+  static constexpr bool kFuseOutputs = kReduced;
 
  public:
   OnshoreSystem(const OnshoreModel& model, std::unique_ptr<Body> boom)
@@ -37,7 +40,8 @@ class OnshoreSystem final : public System {
         boom_(std::move(boom)),
         nq_(model.CoordinateCount()),
         newton_(nq_, model.Boom().DeformationCount(), true),
-        inv_m_N_(1.0 / model.parts().m_N) {}
+        inv_m_N_(1.0 / model.parts().m_N),
+        inv_J_b_(1.0 / model.parts().winch.inertia) {}
 
   int StateSize() const override { return 2 * nq_; }
   std::string StateName(int i) const override { return model_->StateName(i); }
@@ -120,7 +124,11 @@ class OnshoreSystem final : public System {
     const Vector2d F_tip = luffing.force + rope.force_on_sheave;
     const Vector2d F_load = Vector2d(contact.friction, contact.normal) + rope.force_on_load;
     const double drive = drive_;
-    const double alpha_ddot = p_.winch.Acceleration(drive, rope.tension, x[nq + 1]);
+    // The reduced forms multiply by 1/J_b (the division is on the critical path from the rope's
+    // tension to the next stage); the full form keeps the reference's division.
+    const double alpha_ddot = kReduced
+                                  ? p_.winch.Acceleration(drive, rope.tension, x[nq + 1], inv_J_b_)
+                                  : p_.winch.Acceleration(drive, rope.tension, x[nq + 1]);
 
     if (y != nullptr) {
       const double alpha_dot = x[nq + 1];
@@ -179,9 +187,17 @@ class OnshoreSystem final : public System {
     if (xdot == nullptr) return true;
     const double* rates = x.data() + nq;
     for (int i = 0; i < nq; ++i) xdot[i] = rates[i];
-    xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
+    if constexpr (kReduced) {
+      // The reduced forms: the tip force's generalised forces from the two tensions, along
+      // directions whose projections depend on the positions alone (ReducedBoom::TipProjection).
+      Vector2d Q = luffing.tension * boom_->TipProjection(luffing.direction);
+      Q += rope.tension * boom_->TipProjection(rope.sheave_direction);
+      xdot[nq] = boom_->AccelerationsUnderTipLoad(Q, xdot + nq + 4);
+    } else {
+      xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
+    }
     xdot[nq + 1] = alpha_ddot;
-    if constexpr (kFuseOutputs) {  // the reduced forms: a multiplication
+    if constexpr (kReduced) {  // the reduced forms: a multiplication
       xdot[nq + 2] = F_load.x() * inv_m_N_;
       xdot[nq + 3] = F_load.y() * inv_m_N_ - p_.g;
     } else {  // the full form: bit for bit the reference's (CVODE's steps move with the last bit)
@@ -197,6 +213,7 @@ class OnshoreSystem final : public System {
   int nq_;
   BoomNewtonPreconditioner newton_;
   double inv_m_N_;  // 1/kg: a multiplication instead of a division per right-hand side
+  double inv_J_b_;  // 1/(kg m^2): the same for the drum's inertia
   std::span<const optim::DriveFunction> drives_;
   int cursor_ = 0;  // interval search hint of the drive function
   // The values at time_ of what depends on t alone: the deck (m, m/s) and the drive (SI).
