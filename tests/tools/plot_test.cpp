@@ -4,6 +4,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -56,6 +60,45 @@ TEST(Plot, EmptySpecIsAnErrorNotAFile) {
   std::string error;
   EXPECT_FALSE(RenderPlot(PlotSpec{}, fs::temp_directory_path() / "never.png", &error));
   EXPECT_EQ(error, "nothing to plot");
+}
+
+// Several figures with two gnuplot processes at once: each drawn whole (the same bytes as drawn
+// alone), the errors in the figures' order, an empty one reported and not drawn, and nothing
+// but the figures left in the folder (no script or figure temporary).
+TEST(Plot, RendersSeveralAtOnceInOrderAndLeavesNoTemporary) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path dir =
+      fs::temp_directory_path() / ("rfekit_plots_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  PlotSpec wide = SinePlot();
+  wide.width = 640;
+  const PlotSpec empty;
+  const std::vector<std::pair<const PlotSpec*, fs::path>> figures = {
+      {&wide, dir / "a.png"}, {&empty, dir / "b.png"}, {&wide, dir / "c.png"},
+      {&wide, dir / "d.png"}, {&wide, dir / "e.png"}};
+  const std::vector<std::string> errors = RenderPlots(figures, 2);
+  ASSERT_EQ(errors.size(), figures.size());
+  EXPECT_EQ(errors[1], "nothing to plot");
+  std::string error;
+  ASSERT_TRUE(RenderPlot(wide, dir / "alone" / "a.png", &error)) << error;
+  const auto bytes = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string alone = bytes(dir / "alone" / "a.png");
+  ASSERT_FALSE(alone.empty());
+  for (const size_t i : {0u, 2u, 3u, 4u}) {
+    EXPECT_EQ(errors[i], "") << i;
+    EXPECT_EQ(bytes(figures[i].second), alone) << figures[i].second;
+  }
+  fs::remove_all(dir / "alone");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  EXPECT_EQ(entries, 4);
+  fs::remove_all(dir);
 }
 
 }  // namespace

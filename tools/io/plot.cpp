@@ -1,16 +1,19 @@
 #include "tools/io/plot.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <functional>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <memory>
 #include <sstream>
+#include <thread>
 
 #include "tools/io/output.h"
 
@@ -122,99 +125,179 @@ std::string GnuplotGridScript(const GridPlotSpec& spec, const std::filesystem::p
 
 namespace {
 
-// Runs gnuplot on `script(temporary)` and renames the temporary over `png` when it succeeds.
-bool RunGnuplot(const std::function<std::string(const std::filesystem::path&)>& script_for,
-                const std::filesystem::path& png, std::string* error);
+// One gnuplot process drawing one figure: its script in a temporary file beside the figure,
+// the figure into a temporary renamed over the destination when gnuplot succeeds. The
+// temporaries and the child are registered with the interrupt handler, so an interrupted run
+// leaves none of them behind. Jobs are started and finished by one thread (several at once for
+// RenderPlots): a second thread could create a file or a child while the handler runs.
+class GnuplotJob {
+ public:
+  GnuplotJob(const std::filesystem::path& png, const std::filesystem::path& tmp,
+             const std::filesystem::path& script)
+      : png_(png), tmp_(tmp), script_(script), pending_(tmp), pending_script_(script) {}
+  GnuplotJob(const GnuplotJob&) = delete;
+  GnuplotJob& operator=(const GnuplotJob&) = delete;
+  ~GnuplotJob() {  // an unfinished job (an exception) leaves neither temporary behind
+    std::error_code ec;
+    if (child_ > 0) Wait();
+    std::filesystem::remove(script_, ec);
+    std::filesystem::remove(tmp_, ec);
+  }
+
+  // Writes the script and starts gnuplot on it; false with `error` set when it cannot.
+  bool Start(const std::string& script, std::string* error) {
+    {
+      std::ofstream out(script_, std::ios::binary);
+      out << script;
+      out.close();
+      if (!out) {
+        *error = "cannot write the gnuplot script '" + script_.string() + "'";
+        return false;
+      }
+    }
+    const char* script_name = script_.c_str();
+    const pid_t child = ::fork();
+    if (child < 0) {
+      *error = "cannot start gnuplot";
+      return false;
+    }
+    if (child == 0) {
+      const int null_fd = ::open("/dev/null", O_RDWR);
+      if (null_fd >= 0) {
+        ::dup2(null_fd, STDIN_FILENO);
+        ::dup2(null_fd, STDOUT_FILENO);
+        ::dup2(null_fd, STDERR_FILENO);
+      }
+      ::execlp("gnuplot", "gnuplot", script_name, static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    child_ = child;
+    pending_.SetWriter(child);
+    return true;
+  }
+
+  // Waits for gnuplot and moves the figure into place; false with `error` set when it failed.
+  bool Finish(std::string* error) {
+    const int status = Wait();
+    std::error_code ec;
+    std::filesystem::remove(script_, ec);
+    if (status != 0 || !std::filesystem::exists(tmp_, ec)) {
+      std::filesystem::remove(tmp_, ec);
+      *error = "gnuplot failed drawing '" + png_.string() + "'";
+      return false;
+    }
+    std::filesystem::rename(tmp_, png_, ec);
+    if (ec) {
+      std::filesystem::remove(tmp_, ec);
+      *error = "cannot rename plot to '" + png_.string() + "': " + ec.message();
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  int Wait() {
+    int wait_status = 0;
+    while (::waitpid(child_, &wait_status, 0) < 0 && errno == EINTR) {
+    }
+    child_ = 0;
+    pending_.SetWriter(0);
+    return WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 1;
+  }
+
+  std::filesystem::path png_, tmp_, script_;
+  PendingTemporary pending_, pending_script_;
+  pid_t child_ = 0;
+};
+
+// Draws every figure (script_for(i, temporary) its script), up to `concurrency` gnuplot processes
+// at once, from this thread alone; one message per figure ("" when drawn).
+std::vector<std::string> RunGnuplots(
+    const std::vector<std::filesystem::path>& pngs,
+    const std::function<std::string(size_t, const std::filesystem::path&)>& script_for,
+    int concurrency) {
+  std::vector<std::string> errors(pngs.size());
+  if (pngs.empty()) return errors;
+  if (!GnuplotAvailable()) {
+    for (std::string& e : errors) e = "gnuplot not found (install Debian's gnuplot-nox)";
+    return errors;
+  }
+  if (concurrency <= 0) concurrency = static_cast<int>(std::thread::hardware_concurrency());
+  const size_t at_once = static_cast<size_t>(std::max(concurrency, 1));
+  // Jobs in flight, oldest first: job i finishes before job i + at_once starts.
+  std::vector<std::unique_ptr<GnuplotJob>> jobs(pngs.size());
+  size_t started = 0;
+  for (size_t i = 0; i < pngs.size(); ++i) {
+    while (started < pngs.size() && started < i + at_once) {
+      const std::filesystem::path& png = pngs[started];
+      EnsureDirectory(png.parent_path());
+      // gnuplot reads the script from a file: a script on its standard input it reads byte by
+      // byte, one system call each, which for the study's datablocks (about 1 MB) took over a
+      // second against 0.1 s from a file. Absolute, so that a folder named "-..." is no option.
+      std::filesystem::path script = png;
+      script += ".gp";
+      script = std::filesystem::absolute(TemporaryPathFor(script));
+      const std::filesystem::path tmp = TemporaryPathFor(png);
+      jobs[started] = std::make_unique<GnuplotJob>(png, tmp, script);
+      if (!jobs[started]->Start(script_for(started, tmp), &errors[started])) jobs[started].reset();
+      ++started;
+    }
+    if (jobs[i] != nullptr) {
+      jobs[i]->Finish(&errors[i]);
+      jobs[i].reset();
+    }
+  }
+  return errors;
+}
 
 }  // namespace
 
 bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::string* error) {
-  if (spec.series.empty()) {
-    if (error) *error = "nothing to plot";
-    return false;
-  }
-  return RunGnuplot([&](const std::filesystem::path& tmp) { return GnuplotScript(spec, tmp); }, png,
-                    error);
+  const std::vector<std::string> errors = RenderPlots({{&spec, png}}, 1);
+  if (error != nullptr) *error = errors.front();
+  return errors.front().empty();
 }
 
-bool RenderGridPlot(const GridPlotSpec& spec, const std::filesystem::path& png, std::string* error) {
-  if (GnuplotGridScript(spec, png).empty()) {
-    if (error) *error = "nothing to plot";
-    return false;
+std::vector<std::string> RenderPlots(
+    const std::vector<std::pair<const PlotSpec*, std::filesystem::path>>& figures,
+    int concurrency) {
+  std::vector<std::filesystem::path> pngs;
+  std::vector<std::string> empty(figures.size());
+  for (size_t i = 0; i < figures.size(); ++i) {
+    pngs.push_back(figures[i].second);
+    if (figures[i].first->series.empty()) empty[i] = "nothing to plot";
   }
-  return RunGnuplot([&](const std::filesystem::path& tmp) { return GnuplotGridScript(spec, tmp); },
-                    png, error);
-}
-
-namespace {
-
-bool RunGnuplot(const std::function<std::string(const std::filesystem::path&)>& script_for,
-                const std::filesystem::path& png, std::string* error) {
-  if (!GnuplotAvailable()) {
-    if (error) *error = "gnuplot not found (install Debian's gnuplot-nox)";
-    return false;
-  }
-  EnsureDirectory(png.parent_path());
-  // gnuplot writes a temporary name in the destination folder; renamed when complete.
-  const std::filesystem::path tmp = TemporaryPathFor(png);
-  const std::string script = script_for(tmp);
-  // gnuplot runs as a child reading the script on stdin; the temporary and the child are
-  // registered with the interrupt handler, so an interrupted run leaves neither behind.
-  PendingTemporary pending(tmp);
-  int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) {
-    if (error) *error = "cannot start gnuplot";
-    return false;
-  }
-  const pid_t child = ::fork();
-  if (child < 0) {
-    ::close(pipe_fds[0]);
-    ::close(pipe_fds[1]);
-    if (error) *error = "cannot start gnuplot";
-    return false;
-  }
-  if (child == 0) {
-    ::dup2(pipe_fds[0], STDIN_FILENO);
-    ::close(pipe_fds[0]);
-    ::close(pipe_fds[1]);
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    if (null_fd >= 0) {
-      ::dup2(null_fd, STDOUT_FILENO);
-      ::dup2(null_fd, STDERR_FILENO);
+  // Figures with nothing to plot are not drawn (their destinations stay as they were).
+  std::vector<std::filesystem::path> drawn;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < figures.size(); ++i) {
+    if (empty[i].empty()) {
+      drawn.push_back(pngs[i]);
+      index.push_back(i);
     }
-    ::execlp("gnuplot", "gnuplot", static_cast<char*>(nullptr));
-    ::_exit(127);
   }
-  pending.SetWriter(child);
-  ::close(pipe_fds[0]);
-  size_t written = 0;
-  while (written < script.size()) {
-    const ssize_t n = ::write(pipe_fds[1], script.data() + written, script.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    written += static_cast<size_t>(n);
-  }
-  ::close(pipe_fds[1]);
-  int wait_status = 0;
-  while (::waitpid(child, &wait_status, 0) < 0 && errno == EINTR) {
-  }
-  pending.SetWriter(0);
-  const int status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 1;
-  std::error_code ec;
-  if (status != 0 || !std::filesystem::exists(tmp, ec)) {
-    std::filesystem::remove(tmp, ec);
-    if (error) *error = "gnuplot failed drawing '" + png.string() + "'";
-    return false;
-  }
-  std::filesystem::rename(tmp, png, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    if (error) *error = "cannot rename plot to '" + png.string() + "': " + ec.message();
-    return false;
-  }
-  return true;
+  const std::vector<std::string> errors = RunGnuplots(
+      drawn,
+      [&](size_t k, const std::filesystem::path& tmp) {
+        return GnuplotScript(*figures[index[k]].first, tmp);
+      },
+      concurrency);
+  for (size_t k = 0; k < index.size(); ++k) empty[index[k]] = errors[k];
+  return empty;
 }
 
-}  // namespace
+bool RenderGridPlot(const GridPlotSpec& spec, const std::filesystem::path& png,
+                    std::string* error) {
+  std::vector<std::string> errors;
+  if (GnuplotGridScript(spec, png).empty()) {
+    errors = {"nothing to plot"};
+  } else {
+    errors = RunGnuplots(
+        {png},
+        [&](size_t, const std::filesystem::path& tmp) { return GnuplotGridScript(spec, tmp); }, 1);
+  }
+  if (error != nullptr) *error = errors.front();
+  return errors.front().empty();
+}
 
 }  // namespace rfekit::io

@@ -1,9 +1,11 @@
 #pragma once
 // Figures of the studies, drawn by gnuplot (Debian's gnuplot-nox, pngcairo terminal) run as a
-// process; the data go inline as gnuplot datablocks, the PNG is written atomically.
+// process on a script file; the data go inline as gnuplot datablocks, the PNG is written
+// atomically.
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rfekit::io {
@@ -45,6 +47,13 @@ bool GnuplotAvailable();
 // Renders `spec` to `png`. Returns false and sets `error` when gnuplot is missing or fails; the
 // destination is then left as it was.
 bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::string* error);
+
+// Renders figures[i].first to figures[i].second for every i, up to `concurrency` gnuplot
+// processes at once (0: one per core), started and awaited by the calling thread. Returns one
+// message per figure, in order: empty when it was drawn, else RenderPlot's error.
+std::vector<std::string> RenderPlots(
+    const std::vector<std::pair<const PlotSpec*, std::filesystem::path>>& figures,
+    int concurrency = 0);
 
 // The gnuplot script RenderPlot feeds to gnuplot (exposed for tests).
 std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png);

@@ -136,6 +136,19 @@ struct Figure {
   PlotSpec spec;
 };
 
+// Draws the figures (gnuplot processes on the cores at once) and appends a warning for each one
+// that was not drawn, in the figures' order.
+void AppendFigureWarnings(const std::vector<Figure>& figures, const std::filesystem::path& out,
+                          std::vector<std::string>* warnings) {
+  std::vector<std::pair<const PlotSpec*, std::filesystem::path>> jobs;
+  jobs.reserve(figures.size());
+  for (const Figure& f : figures) jobs.emplace_back(&f.spec, out / f.file);
+  const std::vector<std::string> errors = RenderPlots(jobs);
+  for (size_t i = 0; i < figures.size(); ++i) {
+    if (!errors[i].empty()) warnings->push_back(figures[i].file + ": " + errors[i]);
+  }
+}
+
 std::string RunLabel(const study::StudyRun& run) {
   if (run.name == "initial") return "initial, " + run.model;
   if (run.name == "rigid_optimal") return std::string("optimised on the rigid boom");
@@ -486,10 +499,7 @@ std::vector<std::string> WriteStudyOutputs(const study::StudySummary& s,
   const std::vector<Figure> figures =
       FiguresOf(crane, criteria, p, runs, {&m.initial, rigid, &m.optimal}, m.optimal,
                 /*drive_caption=*/": initial and optimised");
-  for (const auto& f : figures) {
-    std::string error;
-    if (!RenderPlot(f.spec, out / f.file, &error)) warnings.push_back(f.file + ": " + error);
-  }
+  AppendFigureWarnings(figures, out, &warnings);
 
   const nlohmann::json summary = StudySummaryJson(s, provenance);
 
@@ -655,10 +665,7 @@ std::vector<std::string> WriteSimulationOutputs(const study::StudyRun& run,
   WriteFileAtomically(out / "trajectory.csv", TrajectoryCsv(run.trajectory));
   const std::vector<Figure> figures =
       FiguresOf(crane, problem.criteria, problem.parameterisation, {&run}, {&run}, run, "");
-  for (const auto& f : figures) {
-    std::string error;
-    if (!RenderPlot(f.spec, out / f.file, &error)) warnings.push_back(f.file + ": " + error);
-  }
+  AppendFigureWarnings(figures, out, &warnings);
   const crane::Criteria& criteria = problem.criteria;
   const std::string command = summary.value("command", std::string("simulate"));
   Report report;
