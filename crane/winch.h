@@ -17,7 +17,7 @@ struct Winch {
                          : drive;
   }
   // The same with 1/J_b given (inverse_inertia, 1/(kg m^2)): a multiplication instead of the
-  // division, for right-hand sides where that division is on the critical path.
+  // division, for the reduced forms' right-hand sides (a division there is not cheap).
   double Acceleration(double drive, double tension, double alpha_dot,
                       double inverse_inertia) const {
     return torque_driven

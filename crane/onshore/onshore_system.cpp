@@ -124,8 +124,8 @@ class OnshoreSystem final : public System {
     const Vector2d F_tip = luffing.force + rope.force_on_sheave;
     const Vector2d F_load = Vector2d(contact.friction, contact.normal) + rope.force_on_load;
     const double drive = drive_;
-    // The reduced forms multiply by 1/J_b (the division is on the critical path from the rope's
-    // tension to the next stage); the full form keeps the reference's division.
+    // The reduced forms multiply by 1/J_b (the division cost the m = 3 lift 2 %: docs/
+    // benchmarks.md, session 11); the full form keeps the reference's division.
     const double alpha_ddot = kReduced
                                   ? p_.winch.Acceleration(drive, rope.tension, x[nq + 1], inv_J_b_)
                                   : p_.winch.Acceleration(drive, rope.tension, x[nq + 1]);
