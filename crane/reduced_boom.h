@@ -68,7 +68,6 @@ class ReducedBoom final : public PlanarBoomBody {
     const double w_T_dot = psi_.dot(p_dot);
     const Vector2d dT = L_ * e_n - w_T_ * e_a;  // R [-w_T, L]
     tip_position_ = L_ * e_a + w_T_ * e_n;      // R [L, w_T]
-    dT_dtheta_ = dT;
     e_n_ = e_n;
     // The rows of [dr_T/dtheta, e_n]^T by column, for TipProjection.
     projection_x_ = Vector2d(dT.x(), e_n.x());
@@ -207,7 +206,7 @@ class ReducedBoom final : public PlanarBoomBody {
   const double* q_ = nullptr;
   const double* q_dot_ = nullptr;
   double theta_dot_ = 0.0, cs_ = 1.0, sn_ = 0.0, w_T_ = 0.0;
-  Vector2d dT_dtheta_ = Vector2d::Zero(), e_n_ = Vector2d::Zero();
+  Vector2d e_n_ = Vector2d::Zero();
   Vector2d projection_x_ = Vector2d::Zero(), projection_y_ = Vector2d::Zero();
   GridSinCos sincos_;
 };

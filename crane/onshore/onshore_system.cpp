@@ -121,7 +121,6 @@ class OnshoreSystem final : public System {
     const double y_d = y_d_;
     const double y_d_dot = y_d_dot_;
     const ContactForces contact = EvaluateContact(p_.contact, y_d, y_d_dot, r_N, v_N);
-    const Vector2d F_tip = luffing.force + rope.force_on_sheave;
     const Vector2d F_load = Vector2d(contact.friction, contact.normal) + rope.force_on_load;
     const double drive = drive_;
     // The reduced forms multiply by 1/J_b (the division cost the m = 3 lift 2 %: docs/
@@ -194,7 +193,7 @@ class OnshoreSystem final : public System {
       Q += rope.tension * boom_->TipProjection(rope.sheave_direction);
       xdot[nq] = boom_->AccelerationsUnderTipLoad(Q, xdot + nq + 4);
     } else {
-      xdot[nq] = boom_->Accelerations(F_tip, xdot + nq + 4);
+      xdot[nq] = boom_->Accelerations(luffing.force + rope.force_on_sheave, xdot + nq + 4);
     }
     xdot[nq + 1] = alpha_ddot;
     if constexpr (kReduced) {  // the reduced forms: a multiplication

@@ -261,29 +261,26 @@ bool RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, std::str
 std::vector<std::string> RenderPlots(
     const std::vector<std::pair<const PlotSpec*, std::filesystem::path>>& figures,
     int concurrency) {
-  std::vector<std::filesystem::path> pngs;
-  std::vector<std::string> empty(figures.size());
-  for (size_t i = 0; i < figures.size(); ++i) {
-    pngs.push_back(figures[i].second);
-    if (figures[i].first->series.empty()) empty[i] = "nothing to plot";
-  }
   // Figures with nothing to plot are not drawn (their destinations stay as they were).
-  std::vector<std::filesystem::path> drawn;
-  std::vector<size_t> index;
+  std::vector<std::string> messages(figures.size());
+  std::vector<std::filesystem::path> pngs;
+  std::vector<size_t> index;  // of the figures drawn
   for (size_t i = 0; i < figures.size(); ++i) {
-    if (empty[i].empty()) {
-      drawn.push_back(pngs[i]);
+    if (figures[i].first->series.empty()) {
+      messages[i] = "nothing to plot";
+    } else {
+      pngs.push_back(figures[i].second);
       index.push_back(i);
     }
   }
   const std::vector<std::string> errors = RunGnuplots(
-      drawn,
+      pngs,
       [&](size_t k, const std::filesystem::path& tmp) {
         return GnuplotScript(*figures[index[k]].first, tmp);
       },
       concurrency);
-  for (size_t k = 0; k < index.size(); ++k) empty[index[k]] = errors[k];
-  return empty;
+  for (size_t k = 0; k < index.size(); ++k) messages[index[k]] = errors[k];
+  return messages;
 }
 
 bool RenderGridPlot(const GridPlotSpec& spec, const std::filesystem::path& png,
